@@ -208,32 +208,45 @@ RunResult Simulation::run() const {
 
   const auto& contacts = system_->vehicle().contacts;
   const bool report_tyres = !contacts.empty() && !contacts.front().name.empty();
-  // Guide-tyre force sums per bogie: the lateral force the bogie's guide tyres put on the
-  // beam along +y, N (the tyre pushes the beam against its face's outward normal).
-  std::vector<std::pair<std::string, std::vector<std::pair<std::size_t, double>>>> guide_sums;
+  // Per bogie, sums of the lateral forces its tyres put on the beam along the section's +y,
+  // N: the guide tyres' (guide_fy), and every tyre's (lateral_fy: guide, stabilising and the
+  // running tyres' cornering forces). A face tyre pushes the beam against its outward normal.
+  using ForceSum = std::pair<std::string, std::vector<std::pair<std::size_t, double>>>;
+  std::vector<ForceSum> force_sums;
   if (report_tyres) {
+    const std::vector<std::string> names = system_->interaction_force_names();
     result.tyres.columns.push_back("t");
-    for (std::size_t k = 0; k < contacts.size(); ++k) {
-      result.tyres.columns.push_back(contacts[k].name);
-      const auto at = contacts[k].name.find(".guide.");
-      if (at == std::string::npos) continue;
-      const std::string column = contacts[k].name.substr(0, at) + ".guide_fy";
-      if (guide_sums.empty() || guide_sums.back().first != column) guide_sums.push_back({column, {}});
-      guide_sums.back().second.push_back({k, contacts[k].surface.side == Side::left ? -1.0 : 1.0});
+    result.tyres.columns.insert(result.tyres.columns.end(), names.begin(), names.end());
+    const auto add = [&](const std::string& column, std::size_t k, double sign) {
+      auto sum = std::find_if(force_sums.begin(), force_sums.end(), [&](const ForceSum& f) { return f.first == column; });
+      if (sum == force_sums.end()) sum = force_sums.insert(force_sums.end(), {column, {}});
+      sum->second.push_back({k, sign});
+    };
+    for (std::size_t k = 0; k < names.size(); ++k) {
+      const std::string bogie = names[k].substr(0, names[k].find(".", names[k].find(".bogie") + 1));
+      if (k >= contacts.size()) {
+        add(bogie + ".lateral_fy", k, 1.0);  // a running tyre's cornering force, already along +y
+        continue;
+      }
+      const ContactSurface::Kind kind = contacts[k].surface.kind;
+      if (kind != ContactSurface::Kind::guide_face && kind != ContactSurface::Kind::stabilising_face) continue;
+      const double sign = contacts[k].surface.side == Side::left ? -1.0 : 1.0;
+      if (kind == ContactSurface::Kind::guide_face) add(bogie + ".guide_fy", k, sign);
+      add(bogie + ".lateral_fy", k, sign);
     }
-    for (const auto& [column, terms] : guide_sums) result.history.columns.push_back(column);
+    for (const auto& [column, terms] : force_sums) result.history.columns.push_back(column);
   }
   Vector forces;
   const Observer observe = [&](double t, const Vector& u, const Vector& v, const Vector& a) {
     std::vector<double> row{t};
-    row.reserve(probes_.size() + guide_sums.size() + 1);
+    row.reserve(probes_.size() + force_sums.size() + 1);
     for (const Probe& probe : probes_) row.push_back(probe.read(u, a));
     if (report_tyres) {
       system_->interaction_forces(t, u, v, forces);
       std::vector<double> tyres{t};
       tyres.insert(tyres.end(), forces.data(), forces.data() + forces.size());
       result.tyres.rows.push_back(std::move(tyres));
-      for (const auto& [column, terms] : guide_sums) {
+      for (const auto& [column, terms] : force_sums) {
         double sum = 0.0;
         for (auto [k, sign] : terms) sum += sign * forces[static_cast<Index>(k)];
         row.push_back(sum);

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 namespace monovbi {
 
@@ -60,6 +61,18 @@ CoupledSystem::CoupledSystem(std::shared_ptr<const Bridge> bridge, VehicleModel 
         k_triplets.emplace_back(i, j, contact.stiffness * wi * wj);
         c_triplets.emplace_back(i, j, contact.damping * wi * wj);
       }
+  // The rolling tyres' slip seen from the vehicle alone: R_veh ∂α/∂(u, v)_veh (the bridge
+  // rows drop out when the bridge is held still).
+  if (rolling())
+    for (const RollingTyre& tyre : vehicle_.rolling_tyres) {
+      std::vector<std::pair<Index, double>> reaction;  // coefficient of α in the residual
+      for (auto [i, w] : tyre.lateral_weights) reaction.push_back({i, tyre.cornering_stiffness * w});
+      reaction.push_back({tyre.heading, -tyre.aligning_stiffness});
+      for (auto [i, Ri] : reaction) {
+        for (auto [j, wj] : tyre.lateral_weights) c_triplets.emplace_back(i, j, Ri * wj / vehicle_.speed);
+        k_triplets.emplace_back(i, tyre.heading, -Ri);
+      }
+    }
   vehicle_contact_stiffness_.resize(nv, nv);
   vehicle_contact_stiffness_.setFromTriplets(k_triplets.begin(), k_triplets.end());
   vehicle_contact_damping_.resize(nv, nv);
@@ -74,6 +87,11 @@ CoupledSystem::CoupledSystem(std::shared_ptr<const Bridge> bridge, VehicleModel 
     if (surface.kind == Kind::running) point.offset_y = surface.across;
     section_points_.push_back(point);
   }
+  for (const RollingTyre& tyre : vehicle_.rolling_tyres) {
+    const ContactSurface& surface = vehicle_.contacts.at(tyre.contact).surface;
+    if (surface.kind != Kind::running) throw std::invalid_argument(tyre.name + ": a rolling tyre must run on the running surface");
+    rolling_patches_.push_back({surface.across, bridge_->running_surface().offset_z, 1.0, 0.0});
+  }
   subsystems_.push_back({"bridge", 0, nb});
   if (nv > 0) subsystems_.push_back({"vehicles", nb, nb + nv});
 }
@@ -84,6 +102,44 @@ AxisInterpolation CoupledSystem::contact_row(std::size_t k, double t) const {
   if (vehicle_.contacts[k].surface.kind == Kind::axis_vertical)
     return bridge_->interpolate(station(k, t), AxisDirection::vertical);
   return bridge_->interpolate(station(k, t), section_points_[k]);
+}
+
+CoupledSystem::RollingRows CoupledSystem::rolling_rows(std::size_t j, double t) const {
+  if (rigid_bridge_) return {};
+  const double s = station(vehicle_.rolling_tyres[j].contact, t);
+  return {bridge_->interpolate(s, rolling_patches_[j]), bridge_->interpolate(s, SectionPoint{0.0, 0.0, 1.0, 0.0})};
+}
+
+double CoupledSystem::slip_angle(std::size_t j, double t, const RollingRows& rows, const Vector& u,
+                                 const Vector& v) const {
+  const RollingTyre& tyre = vehicle_.rolling_tyres[j];
+  const ContactPoint& contact = vehicle_.contacts[tyre.contact];
+  const Index v0 = vehicle_begin();
+  double patch_rate = -rows.patch.apply(v);  // relative to the surface's material, not its shape
+  for (auto [i, w] : tyre.lateral_weights) patch_rate += w * v[v0 + i];
+  // The frame turns with the track at the body's station: a patch a lever ahead moves by −vκ·lever.
+  const double curvature = track_geometry(station(tyre.contact, t) - contact.lever).curvature;
+  return patch_rate / vehicle_.speed - u[v0 + tyre.heading] - curvature * contact.lever;
+}
+
+template <class Visit>
+void CoupledSystem::for_each_slip_reaction(std::size_t j, const RollingRows& rows, Visit&& visit) const {
+  // r −= f: the vehicle feels F = −K_α·α along its patch's lateral weights and M = K'_α·α on
+  // its heading; the beam the opposite at the patch, and −M on its axis' rotation.
+  const RollingTyre& tyre = vehicle_.rolling_tyres[j];
+  const Index v0 = vehicle_begin();
+  for (auto [i, w] : tyre.lateral_weights) visit(v0 + i, tyre.cornering_stiffness * w);
+  visit(v0 + tyre.heading, -tyre.aligning_stiffness);
+  for (int m = 0; m < rows.patch.count; ++m) visit(rows.patch.unknown[m], -tyre.cornering_stiffness * rows.patch.value[m]);
+  for (int m = 0; m < rows.axis.count; ++m) visit(rows.axis.unknown[m], tyre.aligning_stiffness * rows.axis.slope[m]);
+}
+
+template <class Visit>
+void CoupledSystem::for_each_slip_rate(std::size_t j, const RollingRows& rows, Visit&& visit) const {
+  const RollingTyre& tyre = vehicle_.rolling_tyres[j];
+  const Index v0 = vehicle_begin();
+  for (auto [i, w] : tyre.lateral_weights) visit(v0 + i, w / vehicle_.speed);
+  for (int m = 0; m < rows.patch.count; ++m) visit(rows.patch.unknown[m], -rows.patch.value[m] / vehicle_.speed);
 }
 
 TrackGeometry CoupledSystem::track_geometry(double s) const {
@@ -172,6 +228,12 @@ void CoupledSystem::residual(double t, const Vector& u, const Vector& v, const V
     // The vehicle's weight balances the preload, so only the dynamic part moves it.
     for (auto [i, w] : vehicle_.contacts[k].vehicle_weights) r[v0 + i] -= w * dynamic;
   }
+  if (rolling())
+    for (std::size_t j = 0; j < vehicle_.rolling_tyres.size(); ++j) {
+      const RollingRows rows = rolling_rows(j, t);
+      const double alpha = slip_angle(j, t, rows, u, v);
+      for_each_slip_reaction(j, rows, [&](Index i, double R) { r[i] += R * alpha; });
+    }
   add_curve_loads(t, r, v0, -1.0);  // r = … − f: in place, no allocation in the residual
 }
 
@@ -196,6 +258,15 @@ void CoupledSystem::tangent(double t, const Vector&, const Vector&, TangentCoeff
         triplets.emplace_back(i, j, c.stiffness * du + c.damping * dv);
       }
   }
+  if (rolling())
+    for (std::size_t j = 0; j < vehicle_.rolling_tyres.size(); ++j) {
+      const RollingRows rows = rolling_rows(j, t);
+      const Index heading = v0 + vehicle_.rolling_tyres[j].heading;
+      for_each_slip_reaction(j, rows, [&](Index i, double R) {
+        for_each_slip_rate(j, rows, [&](Index k, double rate) { triplets.emplace_back(i, k, c.damping * R * rate); });
+        triplets.emplace_back(i, heading, -c.stiffness * R);
+      });
+    }
   SparseMatrix contacts(size(), size());
   contacts.setFromTriplets(triplets.begin(), triplets.end());
   G = c.mass * mass_matrix_ + c.damping * damping_ + c.stiffness * stiffness_ + contacts;
@@ -249,9 +320,20 @@ void CoupledSystem::subsystem_tangent(std::size_t s, TangentCoefficients c, Spar
 }
 
 void CoupledSystem::interaction_forces(double t, const Vector& u, const Vector& v, Vector& F) const {
-  F.resize(static_cast<Index>(vehicle_.contacts.size()));
-  for (std::size_t k = 0; k < vehicle_.contacts.size(); ++k)
+  const std::size_t contacts = vehicle_.contacts.size();
+  F.resize(static_cast<Index>(contacts + vehicle_.rolling_tyres.size()));
+  for (std::size_t k = 0; k < contacts; ++k)
     F[static_cast<Index>(k)] = vehicle_.contacts[k].preload + dynamic_force(k, t, contact_row(k, t), u, v);
+  for (std::size_t j = 0; j < vehicle_.rolling_tyres.size(); ++j)
+    F[static_cast<Index>(contacts + j)] =
+        rolling() ? vehicle_.rolling_tyres[j].cornering_stiffness * slip_angle(j, t, rolling_rows(j, t), u, v) : 0.0;
+}
+
+std::vector<std::string> CoupledSystem::interaction_force_names() const {
+  std::vector<std::string> names;
+  for (const ContactPoint& contact : vehicle_.contacts) names.push_back(contact.name);
+  for (const RollingTyre& tyre : vehicle_.rolling_tyres) names.push_back(tyre.name);
+  return names;
 }
 
 std::string CoupledSystem::unknown_name(Index i) const {

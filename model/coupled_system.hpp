@@ -39,7 +39,11 @@ class CoupledSystem final : public SecondOrderSystem {
   std::vector<double> breakpoints(double t0, double t1) const override;
   std::span<const Subsystem> subsystems() const override { return subsystems_; }
   void subsystem_tangent(std::size_t s, TangentCoefficients c, SparseMatrix& G) const override;
+  /// F: the contacts' radial forces (N, compression positive, preload included), then the
+  /// rolling tyres' lateral forces on the beam along the running surface's +y (N).
   void interaction_forces(double t, const Vector& u, const Vector& v, Vector& F) const override;
+  /// Names of interaction_forces' entries, in order.
+  [[nodiscard]] std::vector<std::string> interaction_force_names() const;
   std::string unknown_name(Index i) const override;
 
   [[nodiscard]] const Bridge& bridge() const { return *bridge_; }
@@ -67,6 +71,24 @@ class CoupledSystem final : public SecondOrderSystem {
   /// F − preload = k·g + c·ġ, the contact force beyond its static share, N.
   [[nodiscard]] double dynamic_force(std::size_t k, double t, const AxisInterpolation& row, const Vector& u,
                                      const Vector& v) const;
+  /// A rolling tyre's rows at time t: the running surface's lateral displacement at its
+  /// patch, and the girder axis' lateral displacement there (whose slope is the rotation
+  /// about the surface normal that the aligning torque works on).
+  struct RollingRows {
+    AxisInterpolation patch, axis;
+  };
+  [[nodiscard]] RollingRows rolling_rows(std::size_t j, double t) const;
+  /// α of rolling tyre j (rad), docs/theory.md §4.3.
+  [[nodiscard]] double slip_angle(std::size_t j, double t, const RollingRows& rows, const Vector& u,
+                                  const Vector& v) const;
+  /// Whether the rolling tyres' forces are in the model: the train rolls (v > 0).
+  [[nodiscard]] bool rolling() const { return vehicle_.speed > 0.0 && !vehicle_.rolling_tyres.empty(); }
+  /// ∂r/∂α of rolling tyre j: r gains α times these terms (system indices).
+  template <class Visit>
+  void for_each_slip_reaction(std::size_t j, const RollingRows& rows, Visit&& visit) const;
+  /// ∂α/∂v (per system index) of rolling tyre j; ∂α/∂u is −1 on its heading.
+  template <class Visit>
+  void for_each_slip_rate(std::size_t j, const RollingRows& rows, Visit&& visit) const;
   [[nodiscard]] bool is_stiff(std::size_t k) const {
     return vehicle_.contacts[k].stiffness != 0.0 || vehicle_.contacts[k].damping != 0.0;
   }
@@ -74,6 +96,7 @@ class CoupledSystem final : public SecondOrderSystem {
   std::shared_ptr<const Bridge> bridge_;
   VehicleModel vehicle_;
   std::vector<SectionPoint> section_points_;  // per contact; unused for the axis
+  std::vector<SectionPoint> rolling_patches_;  // per rolling tyre: the running surface, lateral
   bool rigid_bridge_ = false;
   std::shared_ptr<const TrackIrregularity> irregularity_;
   Vector mass_;

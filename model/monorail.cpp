@@ -195,6 +195,13 @@ VehicleModel make_monorail_train(const std::vector<MonorailCarParameters>& cars,
                  {ContactSurface::Kind::running, Side::left, 0.0, side * p.running_tyre_half_track}, bogie,
                  point_weights(a, side * p.running_tyre_half_track, contact_c, 0, 1), p.running_stiffness,
                  p.running_damping, static_load);
+          RollingTyre rolling{fmt::format("{}.running.{}.lateral", bogie_name, where), b.vehicle.contacts.size() - 1};
+          const auto lateral = point_weights(a, side * p.running_tyre_half_track, contact_c, 1, 0);
+          for (int d = 0; d < 5; ++d)
+            if (lateral[d] != 0.0) rolling.lateral_weights.push_back({bogie + d, lateral[d]});
+          rolling.heading = bogie + kYaw;
+          rolling.cornering_stiffness = p.cornering_stiffness, rolling.aligning_stiffness = p.aligning_stiffness;
+          b.vehicle.rolling_tyres.push_back(std::move(rolling));
         }
       // Guide tyres (two a side, at ±a_g) and stabilising tyres (one a side, at the
       // bogie centre) press on the side faces along their outward normals, with preload.

@@ -39,6 +39,24 @@ struct ContactPoint {
   double lever = 0.0;
 };
 
+/// A rolling tyre's lateral slip (docs/theory.md §4.3): the slip angle
+/// α = (ẏ_patch − ẏ_surface)/v − ψ − κ·lever is the angle between the contact patch's
+/// velocity over the surface material and the tyre's heading (the curvilinear frame turns
+/// at −vκ, which moves a patch a lever ahead by −vκ·lever). The surface pushes the tyre with
+/// F = −K_α·α along the running surface's lateral direction and twists it with the
+/// self-aligning torque M = K'_α·α about the surface normal; the bridge takes both back.
+/// Defined for a rolling tyre only: a train at rest (v = 0) has none of these forces.
+struct RollingTyre {
+  std::string name{};          ///< e.g. "car1.bogie2.running.rear_left.lateral"
+  std::size_t contact = 0;     ///< the tyre's radial ContactPoint: its station, lever and surface
+  /// The patch's displacement along the running surface's lateral direction, over the
+  /// vehicle's unknowns (vehicle-local indices).
+  std::vector<std::pair<Index, double>> lateral_weights{};
+  Index heading = -1;               ///< vehicle-local yaw unknown of the tyre's body
+  double cornering_stiffness = 0.0;  ///< K_α, N/rad
+  double aligning_stiffness = 0.0;   ///< K'_α, N·m/rad
+};
+
 /// A rigid body moving with the train in the curvilinear track frame, whose curve terms
 /// (centrifugal and gravity components, the frame's roll and yaw accelerations) the
 /// coupled system applies at its station (docs/theory.md §4).
@@ -74,6 +92,7 @@ struct VehicleModel {
   SparseMatrix stiffness, damping;  ///< internal suspension (not the contacts)
   std::vector<std::string> unknown_names;
   std::vector<ContactPoint> contacts;
+  std::vector<RollingTyre> rolling_tyres;   ///< lateral slip of some contacts (monorail running tyres)
   std::vector<VehicleBody> bodies;
   std::vector<CurvingBody> curving_bodies;  ///< empty for the validation vehicles
 

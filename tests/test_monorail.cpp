@@ -72,7 +72,7 @@ Vector static_state(const CoupledSystem& system, double t) {
 }
 
 // Steady curving on a rigid track (R = 150 m, 12 %): per car, the change of the lateral
-// force that the guidance tyres (guide and stabilising) put on the beam equals the
+// force that the tyres (guide, stabilising and the running tyres' cornering) put on the beam equals the
 // unbalanced lateral load M v²/R·cosθ − M g·sinθ, and changes sign at the balance speed
 // √(g R tanθ). The guide tyres alone carry more than all of it: the roll moment of the
 // load, applied at the centres of gravity, is taken mostly by the guide–stabilising tyre
@@ -109,9 +109,14 @@ TEST(Monorail, SteadyCurvingLateralForcesBalanceTheUnbalancedLoad) {
         lateral += change;
         if (is_guide) guide += change;
       }
+      // The running tyres' cornering forces, on the beam along +y (after the contacts in F).
+      const auto& rolling = system.vehicle().rolling_tyres;
+      for (std::size_t j = 0; j < rolling.size(); ++j)
+        if (rolling[j].name.rfind("car" + std::to_string(car + 1) + ".", 0) == 0)
+          lateral += F[static_cast<Index>(contacts.size() + j)];
       const double M = cars[car].total_mass();
       const double expected = M * (v * v / R * std::cos(theta) - kGravity * std::sin(theta));
-      EXPECT_NEAR(lateral / expected, 1.0, 0.01) << kmh << " km/h, car " << car + 1;
+      EXPECT_NEAR(lateral / expected, 1.0, 1e-6) << kmh << " km/h, car " << car + 1;
       EXPECT_EQ(lateral > 0, v > balance) << kmh << " km/h";
       if (car == 0) std::cout << kmh << " km/h: lateral tyre force change " << lateral << " N (guide tyres " << guide
                               << " N), M(v²/R cosθ − g sinθ) = " << expected << " N\n";

@@ -1,0 +1,151 @@
+// The running tyres' lateral slip (docs/theory.md §4.3): the slip angle from the patch's
+// velocity, the bogie's heading and the frame's turn on a curve; the cornering force and
+// the self-aligning torque it gives, the bridge taking both back; the tangent.
+
+#include <cmath>
+#include <numbers>
+
+#include <gtest/gtest.h>
+
+#include "model/coupled_system.hpp"
+#include "model/monorail.hpp"
+#include "tests/support/sections.hpp"
+
+namespace monovbi {
+namespace {
+
+constexpr double kSpeed = 50.0 / 3.6;  // m/s
+
+std::shared_ptr<const Bridge> bridge_on(std::shared_ptr<const Alignment> alignment) {
+  BridgeSpec spec;
+  spec.spans = {20.0, 20.0};
+  spec.elements_per_span = 6;
+  spec.section = testing::pc_track_beam();
+  spec.damping_ratio = 0.02;
+  spec.alignment = std::move(alignment);
+  return std::make_shared<const Bridge>(spec);
+}
+
+std::shared_ptr<const Alignment> straight() { return std::make_shared<const Alignment>(Alignment::straight(40.0)); }
+
+/// One car (a head car) on a rigid or flexible track.
+CoupledSystem one_car(std::shared_ptr<const Bridge> bridge, bool rigid, double aligning = -1.0) {
+  MonorailCarParameters car = chongqing_jiaoxin_car(true);
+  if (aligning >= 0.0) car.aligning_stiffness = aligning;
+  return CoupledSystem(std::move(bridge), make_monorail_train({car}, kSpeed), rigid);
+}
+
+/// The rolling tyres' lateral forces on the beam: interaction_forces after the contacts.
+std::vector<double> lateral_forces(const CoupledSystem& system, double t, const Vector& u, const Vector& v) {
+  Vector F;
+  system.interaction_forces(t, u, v, F);
+  const std::size_t first = system.vehicle().contacts.size();
+  return {F.data() + first, F.data() + F.size()};
+}
+
+Index bogie_dof(int bogie, int dof, const CoupledSystem& system) {
+  return system.vehicle_begin() + monorail_bogie_dof(0, bogie, dof);
+}
+
+// Eight running tyres per car, each with its own slip; a bogie moving sideways at ẏ slips
+// every tyre by ẏ/v, and a yawed bogie by −ψ: F on the beam = K_α α.
+TEST(RollingTyres, SlipAngleFromLateralVelocityAndHeading) {
+  const CoupledSystem system = one_car(bridge_on(straight()), /*rigid=*/true);
+  const auto& tyres = system.vehicle().rolling_tyres;
+  ASSERT_EQ(tyres.size(), 8u);
+  const double K = tyres.front().cornering_stiffness, t = 1.0;
+  const Index n = system.size();
+  Vector u = Vector::Zero(n), v = Vector::Zero(n);
+  v[bogie_dof(0, kLateral, system)] = 0.05;                     // front bogie slides to +y
+  u[bogie_dof(1, kYaw, system)] = 0.002;                        // rear bogie yawed left
+  const std::vector<double> F = lateral_forces(system, t, u, v);
+  for (std::size_t j = 0; j < tyres.size(); ++j) {
+    const bool front_bogie = tyres[j].name.find(".bogie1.") != std::string::npos;
+    const double alpha = front_bogie ? 0.05 / kSpeed : -0.002;
+    EXPECT_NEAR(F[j], K * alpha, 1e-12 * K) << tyres[j].name;
+  }
+}
+
+// Rolling a rigid bogie round a curve at rest in the frame: the front axle slips by −κa,
+// the rear by +κa, so the lateral forces cancel and leave the yaw moment 4·K_α κ a² per
+// bogie; the self-aligning torques add −4·K'_α·(±κa) = 0 per bogie too.
+TEST(RollingTyres, CurveSlipsTheAxlesOppositely) {
+  const double R = 150.0;
+  const auto arc = std::make_shared<const Alignment>(Alignment::circular_arc(40.0, R, CurveDirection::right, 0.12));
+  const CoupledSystem system = one_car(bridge_on(arc), /*rigid=*/true);
+  const auto& tyres = system.vehicle().rolling_tyres;
+  const auto& contacts = system.vehicle().contacts;
+  const double K = tyres.front().cornering_stiffness, t = 1.5;
+  const Vector zero = Vector::Zero(system.size());
+  const std::vector<double> F = lateral_forces(system, t, zero, zero);
+  double sum = 0.0, moment = 0.0;
+  for (std::size_t j = 0; j < tyres.size(); ++j) {
+    const double a = contacts[tyres[j].contact].lever;
+    EXPECT_NEAR(F[j], -K * a / R, 1e-12 * K) << tyres[j].name;
+    sum += F[j], moment += a * F[j];
+  }
+  const double a = chongqing_jiaoxin_car(true).axle_half_spacing;
+  EXPECT_NEAR(sum, 0.0, 1e-9 * K);
+  EXPECT_NEAR(moment, -2 * 4 * K * a * a / R, 1e-12 * K);  // on the beam: 2 bogies
+}
+
+// The aligning torque M = K'_α α acts on the bogie's yaw (and −M on the beam): the
+// residual's difference between K'_α and 0 on the yawed bogie's heading is −4 K'_α α.
+TEST(RollingTyres, AligningTorqueTurnsTheTyreTowardItsVelocity) {
+  const auto bridge = bridge_on(straight());
+  const double K_aligning = 3.5e3, psi = 0.002, t = 1.0;
+  const CoupledSystem with = one_car(bridge, false, K_aligning), without = one_car(bridge, false, 0.0);
+  const Index n = with.size();
+  Vector u = Vector::Zero(n), r_with(n), r_without(n);
+  u[bogie_dof(0, kYaw, with)] = psi;
+  const Vector zero = Vector::Zero(n);
+  with.residual(t, u, zero, zero, r_with);
+  without.residual(t, u, zero, zero, r_without);
+  const Vector difference = r_with - r_without;
+  const double alpha = -psi;  // yawed left, moving straight: α = −ψ
+  EXPECT_NEAR(difference[bogie_dof(0, kYaw, with)], -4 * K_aligning * alpha, 1e-9 * K_aligning);
+  // Nothing else in the vehicle changes; the beam takes −M (a nonzero reaction on its DOF).
+  EXPECT_NEAR(difference.tail(n - with.vehicle_begin()).sum() - difference[bogie_dof(0, kYaw, with)], 0.0,
+              1e-9 * K_aligning);
+  EXPECT_GT(difference.head(with.vehicle_begin()).norm(), 1e-3 * K_aligning * psi);
+}
+
+// The analytic tangent, rolling-tyre terms included, is the derivative of the residual on
+// a flexible curved bridge (central differences, exact for a linear system to round-off).
+TEST(RollingTyres, TangentIsTheDerivativeOfTheResidual) {
+  const auto arc = std::make_shared<const Alignment>(Alignment::circular_arc(40.0, 150.0, CurveDirection::right, 0.12));
+  const CoupledSystem system = one_car(bridge_on(arc), false);
+  const Index n = system.size();
+  std::srand(7);
+  const Vector u = Vector::Random(n) * 1e-3, v = Vector::Random(n) * 1e-3, a = Vector::Zero(n);
+  const double t = 1.7;  // the car's front bogie on span 2, the rear on span 1
+  SparseMatrix Ku, Cv;
+  system.tangent(t, u, v, {0, 0, 1}, Ku);
+  system.tangent(t, u, v, {0, 1, 0}, Cv);
+  const Eigen::MatrixXd K = Ku, C = Cv;
+  Vector r_plus(n), r_minus(n);
+  const double h = 1e-4;
+  double worst = 0.0;
+  for (Index j = 0; j < n; ++j) {
+    Vector e = Vector::Zero(n);
+    e[j] = h;
+    system.residual(t, u + e, v, a, r_plus);
+    system.residual(t, u - e, v, a, r_minus);
+    worst = std::max(worst, ((r_plus - r_minus) / (2 * h) - K.col(j)).norm() / (1 + K.col(j).norm()));
+    system.residual(t, u, v + e, a, r_plus);
+    system.residual(t, u, v - e, a, r_minus);
+    worst = std::max(worst, ((r_plus - r_minus) / (2 * h) - C.col(j)).norm() / (1 + C.col(j).norm()));
+  }
+  EXPECT_LT(worst, 1e-6);
+}
+
+// A train at rest has no slip model: no lateral tyre forces at v = 0.
+TEST(RollingTyres, AbsentAtRest) {
+  const CoupledSystem system(bridge_on(straight()), make_monorail_train({chongqing_jiaoxin_car(true)}, 0.0));
+  Vector v = Vector::Zero(system.size());
+  v[bogie_dof(0, kLateral, system)] = 0.05;
+  for (double F : lateral_forces(system, 0.0, Vector::Zero(system.size()), v)) EXPECT_EQ(F, 0.0);
+}
+
+}  // namespace
+}  // namespace monovbi
