@@ -286,7 +286,10 @@ void read_vehicle(KeyReader& keys, VehicleSpec& vehicle) {
     vehicle.passenger_mass = checked(keys, "vehicle.passenger_mass",
                                      keys.number_or("vehicle.passenger_mass", vehicle.passenger_mass, "kg"), non_negative,
                                      "must not be negative (kg)");
-    MonorailCarParameters probe;
+    if (auto unilateral = keys.find("vehicle.unilateral_tyres")) {
+      if (!unilateral->is_boolean()) keys.fail("vehicle.unilateral_tyres", "expected true or false");
+      vehicle.unilateral_tyres = unilateral->value<bool>().value();
+    }
     for (const std::string& name : monorail_parameter_names()) {
       const std::string key = "vehicle.parameters." + name;
       const auto value = keys.optional_number(key, "SI");

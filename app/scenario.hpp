@@ -35,6 +35,7 @@ struct VehicleSpec {
   double passenger_density = 9.0;   ///< persons/m²
   double passenger_mass = 50.0;     ///< kg per person
   std::vector<std::pair<std::string, double>> parameters;  ///< [vehicle.parameters] overrides, all cars
+  bool unilateral_tyres = false;    ///< tyres cannot pull: they lift off (docs/theory.md §4.4)
   double speed = 0.0;      ///< m/s
   double mass = 0.0;       ///< kg (sprung_mass)
   double stiffness = 0.0;  ///< N/m (sprung_mass)

@@ -34,7 +34,9 @@ VehicleModel make_vehicle(const VehicleSpec& spec, const BridgeSpec& bridge) {
         for (const auto& [name, value] : spec.parameters) *monorail_parameter(car, name) = value;
         cars.push_back(car);
       }
-      return make_monorail_train(cars, spec.speed, bridge.outline.depth / 2);
+      VehicleModel train = make_monorail_train(cars, spec.speed, bridge.outline.depth / 2);
+      for (ContactPoint& contact : train.contacts) contact.unilateral = spec.unilateral_tyres;
+      return train;
     }
     case VehicleType::moving_force: return make_moving_force(spec.force, spec.speed);
     case VehicleType::sprung_mass: return make_sprung_mass(spec.mass, spec.stiffness, spec.damping, spec.speed);
@@ -187,17 +189,23 @@ std::vector<double> Simulation::output_times() const {
 Vector Simulation::initial_state() const {
   // At rest in the static equilibrium at t = 0: K(0) u = f(0). Zero for the validation
   // vehicles (the contact sits on a support); for a train, its steady-curving state on
-  // the rigid approach track, so that no transient starts with the run.
+  // the rigid approach track, so that no transient starts with the run. With unilateral
+  // tyres, a tyre that would pull is lifted and the equilibrium found again, until the
+  // modes agree with the forces (each pass lifts or lands at least one tyre).
   const Index n = system_->size();
   const Vector zero = Vector::Zero(n);
-  Vector r(n);
-  system_->residual(0.0, zero, zero, zero, r);
-  if (r.lpNorm<Eigen::Infinity>() == 0.0) return zero;
-  SparseMatrix K;
-  system_->tangent(0.0, zero, zero, {0.0, 0.0, 1.0}, K);
-  Eigen::SparseLU<SparseMatrix> lu(K);
-  if (lu.info() != Eigen::Success) throw std::runtime_error("static equilibrium at t = 0: singular stiffness");
-  return lu.solve(-r);
+  Vector r(n), u = zero;
+  for (std::size_t pass = 0; pass <= system_->mode_count(); ++pass) {
+    system_->residual(0.0, zero, zero, zero, r);
+    if (r.lpNorm<Eigen::Infinity>() == 0.0) return zero;
+    SparseMatrix K;
+    system_->tangent(0.0, zero, zero, {0.0, 0.0, 1.0}, K);
+    Eigen::SparseLU<SparseMatrix> lu(K);
+    if (lu.info() != Eigen::Success) throw std::runtime_error("static equilibrium at t = 0: singular stiffness");
+    u = lu.solve(-r);
+    if (!modes_from_signs(*system_, 0.0, u, zero)) return u;
+  }
+  throw std::runtime_error("static equilibrium at t = 0: the unilateral tyres' contact set does not settle");
 }
 
 RunResult Simulation::run() const {

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <utility>
 
 namespace monovbi {
 
@@ -87,6 +88,9 @@ CoupledSystem::CoupledSystem(std::shared_ptr<const Bridge> bridge, VehicleModel 
     if (surface.kind == Kind::running) point.offset_y = surface.across;
     section_points_.push_back(point);
   }
+  lifted_.assign(vehicle_.contacts.size(), 0);
+  for (std::size_t k = 0; k < vehicle_.contacts.size(); ++k)
+    if (vehicle_.contacts[k].unilateral && is_stiff(k)) unilateral_.push_back(k);
   for (const RollingTyre& tyre : vehicle_.rolling_tyres) {
     const ContactSurface& surface = vehicle_.contacts.at(tyre.contact).surface;
     if (surface.kind != Kind::running) throw std::invalid_argument(tyre.name + ": a rolling tyre must run on the running surface");
@@ -201,6 +205,29 @@ void CoupledSystem::add_curve_loads(double t, Vector& f, Index first, double sca
 
 double CoupledSystem::dynamic_force(std::size_t k, double t, const AxisInterpolation& row, const Vector& u,
                                     const Vector& v) const {
+  if (lifted(k)) return -vehicle_.contacts[k].preload;  // it carries nothing: F = 0
+  return spring_force(k, t, row, u, v);
+}
+
+void CoupledSystem::switching_functions(double t, const Vector& u, const Vector& v, std::span<double> g) const {
+  for (std::size_t m = 0; m < unilateral_.size(); ++m) {
+    const std::size_t k = unilateral_[m];
+    g[m] = vehicle_.contacts[k].preload + spring_force(k, t, contact_row(k, t), u, v);
+  }
+}
+
+bool CoupledSystem::set_modes(std::span<const int> direction) const {
+  bool changed = false;
+  for (std::size_t m = 0; m < unilateral_.size(); ++m) {
+    if (direction[m] == 0) continue;
+    const char lift = direction[m] < 0 ? 1 : 0;
+    changed |= std::exchange(lifted_[unilateral_[m]], lift) != lift;
+  }
+  return changed;
+}
+
+double CoupledSystem::spring_force(std::size_t k, double t, const AxisInterpolation& row, const Vector& u,
+                                   const Vector& v) const {
   const ContactPoint& contact = vehicle_.contacts[k];
   if (!is_stiff(k)) return 0.0;
   const auto [offset, offset_rate] = geometric_offset(k, t);
@@ -230,6 +257,7 @@ void CoupledSystem::residual(double t, const Vector& u, const Vector& v, const V
   }
   if (rolling())
     for (std::size_t j = 0; j < vehicle_.rolling_tyres.size(); ++j) {
+      if (lifted(vehicle_.rolling_tyres[j].contact)) continue;  // no load, no grip
       const RollingRows rows = rolling_rows(j, t);
       const double alpha = slip_angle(j, t, rows, u, v);
       for_each_slip_reaction(j, rows, [&](Index i, double R) { r[i] += R * alpha; });
@@ -244,7 +272,7 @@ void CoupledSystem::tangent(double t, const Vector&, const Vector&, TangentCoeff
   std::vector<Triplet> triplets;
   std::vector<std::pair<Index, std::pair<double, double>>> support;  // unknown → (L, L')
   for (std::size_t k = 0; k < vehicle_.contacts.size(); ++k) {
-    if (!is_stiff(k)) continue;
+    if (!is_active(k)) continue;
     const ContactPoint& contact = vehicle_.contacts[k];
     const AxisInterpolation row = contact_row(k, t);
     support.clear();
@@ -260,6 +288,7 @@ void CoupledSystem::tangent(double t, const Vector&, const Vector&, TangentCoeff
   }
   if (rolling())
     for (std::size_t j = 0; j < vehicle_.rolling_tyres.size(); ++j) {
+      if (lifted(vehicle_.rolling_tyres[j].contact)) continue;
       const RollingRows rows = rolling_rows(j, t);
       const Index heading = v0 + vehicle_.rolling_tyres[j].heading;
       for_each_slip_reaction(j, rows, [&](Index i, double R) {
@@ -277,8 +306,8 @@ std::uint64_t CoupledSystem::pattern_epoch(double t) const {
   // FNV-1a over the elements under the stiff contacts: the pattern is a function of them.
   std::uint64_t hash = 1469598103934665603ull;
   for (std::size_t k = 0; k < vehicle_.contacts.size(); ++k) {
-    if (!is_stiff(k)) continue;
-    const auto element = static_cast<std::uint64_t>(contact_row(k, t).element + 1);
+    if (!is_stiff(k)) continue;  // a lifted contact leaves the pattern: element "−1"
+    const auto element = static_cast<std::uint64_t>(lifted(k) ? 0 : contact_row(k, t).element + 1);
     hash = (hash ^ element) * 1099511628211ull;
   }
   return hash;
@@ -326,7 +355,9 @@ void CoupledSystem::interaction_forces(double t, const Vector& u, const Vector& 
     F[static_cast<Index>(k)] = vehicle_.contacts[k].preload + dynamic_force(k, t, contact_row(k, t), u, v);
   for (std::size_t j = 0; j < vehicle_.rolling_tyres.size(); ++j)
     F[static_cast<Index>(contacts + j)] =
-        rolling() ? vehicle_.rolling_tyres[j].cornering_stiffness * slip_angle(j, t, rolling_rows(j, t), u, v) : 0.0;
+        rolling() && !lifted(vehicle_.rolling_tyres[j].contact)
+            ? vehicle_.rolling_tyres[j].cornering_stiffness * slip_angle(j, t, rolling_rows(j, t), u, v)
+            : 0.0;
 }
 
 std::vector<std::string> CoupledSystem::interaction_force_names() const {

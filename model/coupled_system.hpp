@@ -42,6 +42,13 @@ class CoupledSystem final : public SecondOrderSystem {
   /// F: the contacts' radial forces (N, compression positive, preload included), then the
   /// rolling tyres' lateral forces on the beam along the running surface's +y (N).
   void interaction_forces(double t, const Vector& u, const Vector& v, Vector& F) const override;
+  /// Modes: one per unilateral contact, on while it touches (docs/theory.md §4.4); its
+  /// switching function is the force P + k·g + c·ġ it would carry.
+  std::size_t mode_count() const override { return unilateral_.size(); }
+  void switching_functions(double t, const Vector& u, const Vector& v, std::span<double> g) const override;
+  bool set_modes(std::span<const int> direction) const override;
+  /// Whether contact k is lifted off (unilateral contacts only).
+  [[nodiscard]] bool lifted(std::size_t k) const { return lifted_[k] != 0; }
   /// Names of interaction_forces' entries, in order.
   [[nodiscard]] std::vector<std::string> interaction_force_names() const;
   std::string unknown_name(Index i) const override;
@@ -89,6 +96,11 @@ class CoupledSystem final : public SecondOrderSystem {
   /// ∂α/∂v (per system index) of rolling tyre j; ∂α/∂u is −1 on its heading.
   template <class Visit>
   void for_each_slip_rate(std::size_t j, const RollingRows& rows, Visit&& visit) const;
+  /// A contact whose force is in the equations now: stiff and not lifted off.
+  [[nodiscard]] bool is_active(std::size_t k) const { return is_stiff(k) && !lifted(k); }
+  /// k·g + c·ġ whether the contact touches or not: its force would be P plus this.
+  [[nodiscard]] double spring_force(std::size_t k, double t, const AxisInterpolation& row, const Vector& u,
+                                    const Vector& v) const;
   [[nodiscard]] bool is_stiff(std::size_t k) const {
     return vehicle_.contacts[k].stiffness != 0.0 || vehicle_.contacts[k].damping != 0.0;
   }
@@ -103,6 +115,8 @@ class CoupledSystem final : public SecondOrderSystem {
   SparseMatrix mass_matrix_, stiffness_, damping_;  // block diagonal: structure and suspension
   SparseMatrix vehicle_contact_stiffness_, vehicle_contact_damping_;  // Σ k·BᵀB, Σ c·BᵀB
   std::vector<Subsystem> subsystems_;
+  std::vector<std::size_t> unilateral_;  // the contacts that can lift off, one mode each
+  mutable std::vector<char> lifted_;     // per contact; the system's only mutable state (its modes)
 };
 
 }  // namespace monovbi

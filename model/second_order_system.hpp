@@ -77,6 +77,28 @@ class SecondOrderSystem {
   /// staggered scheme's coupling iteration checks for convergence (source paper, eq. 9).
   virtual void interaction_forces(double t, const Vector& u, const Vector& v, Vector& F) const = 0;
 
+  // Modes. A system may switch between sets of equations (a unilateral tyre in contact or
+  // lifted): it is smooth within a mode, and mode m turns on where its switching function
+  // rises through zero and off where it falls through it. The adaptive integrators locate
+  // the crossings by root finding and restart there; the fixed-step schemes check the
+  // functions' signs at each step's end and redo the step in the new modes.
+
+  /// Number of modes (0: the system never switches).
+  [[nodiscard]] virtual std::size_t mode_count() const { return 0; }
+
+  /// The switching functions at (t, u, v), one per mode; g must have mode_count() entries.
+  virtual void switching_functions(double t, const Vector& u, const Vector& v, std::span<double> g) const {
+    (void)t, (void)u, (void)v, (void)g;
+  }
+
+  /// Turns mode m on where direction[m] > 0, off where < 0, leaves it where 0; returns
+  /// whether any changed. Modes are the system's only mutable state: a run sets them all
+  /// from the signs at its start.
+  virtual bool set_modes(std::span<const int> direction) const {
+    (void)direction;
+    return false;
+  }
+
   /// A readable name of unknown i, for error messages ("bridge node 11 uz", "car1 z").
   [[nodiscard]] virtual std::string unknown_name(Index i) const = 0;
 };

@@ -37,6 +37,9 @@ struct ContactPoint {
   /// m, the contact's station minus its body's (a tyre ahead of its bogie's centre > 0):
   /// on a curve the surface there is offset from the body's frame (docs/theory.md §4).
   double lever = 0.0;
+  /// A unilateral tyre cannot pull: it lifts off where its force would fall below zero and
+  /// lands where it would rise above (a mode of the system, docs/theory.md §4.4).
+  bool unilateral = false;
 };
 
 /// A rolling tyre's lateral slip (docs/theory.md §4.3): the slip angle

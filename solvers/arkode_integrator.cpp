@@ -84,6 +84,11 @@ int arkode_jacobian(double t, N_Vector y, N_Vector /*fy*/, SUNMatrix J, void* us
   });
 }
 
+int arkode_switching(double t, N_Vector y, double* g, void* user_data) {
+  auto& state = *static_cast<CallbackState*>(user_data);
+  return state.guard.run([&] { state.switching_functions(t, y, g); });
+}
+
 const SundialsStepper::Getters arkode_getters{
     .module = Module::arkode,
     .linear_solver_module = Module::arkode_linear_solver,
@@ -112,6 +117,10 @@ class ArkodeStepper final : public SundialsStepper {
     check(ARKStepSetTables(memory(), table->q, table->p, table, nullptr), "ARKStepSetTables");
     check(ARKStepSVtolerances(memory(), options.rtol, tolerances_.get()), "ARKStepSVtolerances");
     attach_linear_solver();
+    if (const auto modes = static_cast<int>(state.system.mode_count()); modes > 0) {
+      check(ARKStepRootInit(memory(), modes, arkode_switching), "ARKStepRootInit");
+      check(ARKStepSetNoInactiveRootWarn(memory()), "ARKStepSetNoInactiveRootWarn");
+    }
     keep_newton_test_honest();
     if (options.fixed_step > 0.0) use_fixed_step(options.fixed_step);
   }
@@ -124,11 +133,18 @@ class ArkodeStepper final : public SundialsStepper {
     check(ARKStepSetMaxNumSteps(memory(), steps), "ARKStepSetMaxNumSteps");
   }
 
-  void advance_to(double t, Vector& u, Vector& v) override {
+  std::optional<double> advance_to(double t, Vector& u, Vector& v) override {
     double reached = t;
     const int flag = ARKStepEvolve(memory(), t, y(), &reached, ARK_NORMAL);
     if (flag < 0) throw_solve_failure(flag, "ARKStepEvolve");
     split(y(), u, v);
+    if (flag == ARK_ROOT_RETURN) return reached;
+    return std::nullopt;
+  }
+
+  void crossing_directions(std::vector<int>& direction) const override {
+    direction.resize(state().system.mode_count());
+    check(ARKStepGetRootInfo(memory(), direction.data()), "ARKStepGetRootInfo");
   }
 
   /// ARKStepReset keeps ARKStep's counters (unlike IDAReInit), so nothing is banked.

@@ -43,6 +43,11 @@ int ida_jacobian(double t, double cj, N_Vector y, N_Vector /*yp*/, N_Vector /*F*
   });
 }
 
+int ida_switching(double t, N_Vector y, N_Vector /*yp*/, double* g, void* user_data) {
+  auto& state = *static_cast<CallbackState*>(user_data);
+  return state.guard.run([&] { state.switching_functions(t, y, g); });
+}
+
 const SundialsStepper::Getters ida_getters{
     .module = Module::ida,
     .linear_solver_module = Module::ida_linear_solver,
@@ -70,6 +75,11 @@ class IdaStepper final : public SundialsStepper {
     check(IDASetUserData(memory(), &state), "IDASetUserData");
     check(IDASetMaxOrd(memory(), options.max_order), "IDASetMaxOrd");
     attach_linear_solver();
+    if (const auto modes = static_cast<int>(state.system.mode_count()); modes > 0) {
+      check(IDARootInit(memory(), modes, ida_switching), "IDARootInit");
+      // A switching function may stay at zero (a tyre off the bridge with no load change).
+      check(IDASetNoInactiveRootWarn(memory()), "IDASetNoInactiveRootWarn");
+    }
   }
 
   void set_stop_time(double t) override { check(IDASetStopTime(memory(), t), "IDASetStopTime"); }
@@ -78,11 +88,18 @@ class IdaStepper final : public SundialsStepper {
     check(IDASetMaxNumSteps(memory(), steps), "IDASetMaxNumSteps");
   }
 
-  void advance_to(double t, Vector& u, Vector& v) override {
+  std::optional<double> advance_to(double t, Vector& u, Vector& v) override {
     double reached = t;
     const int flag = IDASolve(memory(), t, &reached, y(), yp_.get(), IDA_NORMAL);
     if (flag < 0) throw_solve_failure(flag, "IDASolve");
     split(y(), u, v);
+    if (flag == IDA_ROOT_RETURN) return reached;
+    return std::nullopt;
+  }
+
+  void crossing_directions(std::vector<int>& direction) const override {
+    direction.resize(state().system.mode_count());
+    check(IDAGetRootInfo(memory(), direction.data()), "IDAGetRootInfo");
   }
 
   void restart(double t, const Vector& u, const Vector& v, const Vector& a) override {

@@ -30,4 +30,14 @@ void accelerations_from_equations_of_motion(const SecondOrderSystem& system, dou
   a = -a.cwiseQuotient(system.mass_diagonal());
 }
 
+bool modes_from_signs(const SecondOrderSystem& system, double t, const Vector& u, const Vector& v) {
+  const std::size_t count = system.mode_count();
+  if (count == 0) return false;
+  std::vector<double> g(count);
+  system.switching_functions(t, u, v, g);
+  std::vector<int> direction(count);
+  std::transform(g.begin(), g.end(), direction.begin(), [](double x) { return x > 0.0 ? 1 : x < 0.0 ? -1 : 0; });
+  return system.set_modes(direction);
+}
+
 }  // namespace monovbi

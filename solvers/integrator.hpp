@@ -38,6 +38,7 @@ struct SolverCounters {
   long symbolic_analyses = 0;      ///< symbolic (re-)analyses of the pattern
   long nonlinear_iterations = 0;   ///< Newton iterations, or coupling iterations (staggered)
   long failures = 0;               ///< error-test and convergence failures
+  long mode_switches = 0;          ///< mode changes found (a unilateral tyre lifting off or landing)
   double wall_s = 0.0;             ///< solve-phase wall time
 };
 
@@ -75,5 +76,9 @@ const std::vector<std::string>& integrator_names();
 /// a = M⁻¹ (f − C v − K u) = −M⁻¹ r(t, u, v, 0): the accelerations every integrator reports.
 void accelerations_from_equations_of_motion(const SecondOrderSystem& system, double t,
                                             const Vector& u, const Vector& v, Vector& a);
+
+/// Sets every mode of the system from the sign of its switching function at (t, u, v): on
+/// where it is positive, off where negative. Returns whether any mode changed.
+bool modes_from_signs(const SecondOrderSystem& system, double t, const Vector& u, const Vector& v);
 
 }  // namespace monovbi

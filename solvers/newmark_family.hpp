@@ -126,6 +126,7 @@ class FixedStepIntegrator : public Integrator {
 
     SolverCounters counters;
     State state{u0, v0, Vector(system.size())};
+    modes_from_signs(system, output_times.front(), u0, v0);
     accelerations_from_equations_of_motion(system, output_times.front(), u0, v0, state.a);
     ++counters.residual_evaluations;
     start(system);
@@ -150,8 +151,7 @@ class FixedStepIntegrator : public Integrator {
       for (long i = 0; i < n; ++i) {
         const double t = t_begin + static_cast<double>(i) * dt;
         const double t_next = i + 1 == n ? t_end : t_begin + static_cast<double>(i + 1) * dt;
-        step(system, t, dt, t_next, state, counters);
-        ++counters.steps;
+        step_in_consistent_modes(system, t, dt, t_next, state, counters);
       }
       accelerations_from_equations_of_motion(system, t_end, state.u, state.v, physical_a);
       ++counters.residual_evaluations;
@@ -163,6 +163,28 @@ class FixedStepIntegrator : public Integrator {
   }
 
  protected:
+  /// Redos of one step in new modes before its modes are taken as they come (a tyre that
+  /// would switch back and forth within one step).
+  static constexpr int kMaxModeRedos = 3;
+
+  /// A step whose modes agree with the signs of the switching functions at its end: the
+  /// residual is evaluated at the step's end, so those are the modes of the step. A step
+  /// that ends in other modes than it began in is taken again from its start.
+  void step_in_consistent_modes(const SecondOrderSystem& system, double t, double dt, double t_next,
+                                State& state, SolverCounters& counters) {
+    const bool switching = system.mode_count() > 0;
+    if (switching) start_of_step_ = state;
+    step(system, t, dt, t_next, state, counters);
+    ++counters.steps;
+    for (int redo = 0; switching && redo < kMaxModeRedos && modes_from_signs(system, t_next, state.u, state.v);
+         ++redo) {
+      ++counters.mode_switches;
+      state = start_of_step_;
+      step(system, t, dt, t_next, state, counters);
+      ++counters.steps;
+    }
+  }
+
   /// Prepares a run on system (fresh factorizations: the system may differ from the last).
   virtual void start(const SecondOrderSystem& system) = 0;
 
@@ -188,6 +210,7 @@ class FixedStepIntegrator : public Integrator {
   }
 
   double max_dt_;
+  State start_of_step_;
 };
 
 }  // namespace monovbi::newmark

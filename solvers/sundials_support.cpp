@@ -311,6 +311,11 @@ double CallbackState::load(double t, N_Vector y) {
   return segment.evaluation_time(t);
 }
 
+void CallbackState::switching_functions(double t, N_Vector y, double* g) {
+  const double te = load(t, y);
+  system.switching_functions(te, u, v, std::span<double>(g, system.mode_count()));
+}
+
 void CallbackState::evaluate_tangents(double te, TangentCoefficients for_u,
                                       TangentCoefficients for_v) {
   system.tangent(te, u, v, for_u, by_u);
@@ -488,9 +493,24 @@ class OutputLoop {
   }
 
   void advance_within_segment(double t, Vector& u, Vector& v) {
-    // SUNDIALS limits steps per call; the option limits them per run. It cannot be given 0.
-    stepper_.set_step_budget(std::max(1L, max_steps_ - stepper_.counters().steps));
-    stepper_.advance_to(t, u, v);
+    for (;;) {
+      // SUNDIALS limits steps per call; the option limits them per run. It cannot be given 0.
+      stepper_.set_step_budget(std::max(1L, max_steps_ - stepper_.counters().steps));
+      const std::optional<double> crossing = stepper_.advance_to(t, u, v);
+      if (!crossing) return;
+      switch_modes_at(*crossing, u, v);
+    }
+  }
+
+  /// A mode changed at t: the equations change there, so the method restarts from the state
+  /// with accelerations from the new equations of motion (continuous for a tyre lifting off).
+  void switch_modes_at(double t, const Vector& u, const Vector& v) {
+    stepper_.crossing_directions(directions_);
+    if (state_.system.set_modes(directions_)) ++state_.mode_switches;
+    a_.resize(u.size());
+    accelerations_from_equations_of_motion(state_.system, state_.segment.evaluation_time(t), u, v, a_);
+    stepper_.restart(t, u, v, a_);
+    stepper_.set_stop_time(state_.segment.end());
   }
 
   /// The forcing is not smooth at a breakpoint: the method's history is discarded there and
@@ -509,6 +529,8 @@ class OutputLoop {
   std::size_t next_stop_ = 0;
   double t_end_;
   long max_steps_;
+  std::vector<int> directions_;
+  Vector a_;
 };
 
 SolverCounters total_counters(const Stepper& stepper, const CallbackState& state) {
@@ -517,6 +539,7 @@ SolverCounters total_counters(const Stepper& stepper, const CallbackState& state
   counters.jacobian_evaluations = state.jacobian_evaluations;
   counters.factorizations = state.newton->factorizations();
   counters.symbolic_analyses = state.newton->symbolic_analyses();
+  counters.mode_switches = state.mode_switches;
   return counters;
 }
 
@@ -533,6 +556,7 @@ SolverCounters integrate_in_segments(const SecondOrderSystem& system, const Vect
   const double t_end = output_times.back();
 
   Vector u = u0, v = v0, a(system.size());
+  modes_from_signs(system, t0, u, v);
   const auto report = [&](double t) {
     accelerations_from_equations_of_motion(system, t, u, v, a);
     clock.pause();

@@ -239,9 +239,12 @@ struct CallbackState {
   CallbackGuard guard;
   long residual_evaluations = 0;
   long jacobian_evaluations = 0;
+  long mode_switches = 0;
 
   /// Copies y into (u, v) and returns the time at which to evaluate the model.
   double load(double t, N_Vector y);
+  /// The switching functions at (t, y) into g (mode_count() entries), for root finding.
+  void switching_functions(double t, N_Vector y, double* g);
   /// by_u, by_v = the system's tangent at (te, u, v) with the two sets of coefficients.
   void evaluate_tangents(double te, TangentCoefficients for_u, TangentCoefficients for_v);
 };
@@ -265,8 +268,12 @@ class Stepper {
   virtual void set_stop_time(double t) = 0;
   /// Steps allowed in the next advance_to().
   virtual void set_step_budget(long steps) = 0;
-  /// Integrates to t and writes the state there.
-  virtual void advance_to(double t, Vector& u, Vector& v) = 0;
+  /// Integrates to t and writes the state there, or stops early where a switching function
+  /// crosses zero and returns that time (the state is then there).
+  virtual std::optional<double> advance_to(double t, Vector& u, Vector& v) = 0;
+  /// After a stop at a crossing: per mode, +1 where the function rose through zero, −1 where
+  /// it fell, 0 elsewhere.
+  virtual void crossing_directions(std::vector<int>& direction) const = 0;
   /// Starts afresh at t from (u, v) with accelerations a: the method's history is discarded.
   virtual void restart(double t, const Vector& u, const Vector& v, const Vector& a) = 0;
   /// Steps, nonlinear iterations and failures, summed over restarts.
