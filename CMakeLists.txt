@@ -32,6 +32,7 @@ set(MONOVBI_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-co
 
 add_subdirectory(model)
 add_subdirectory(solvers)
+add_subdirectory(analysis)
 add_subdirectory(app)
 add_subdirectory(validation)
 

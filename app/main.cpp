@@ -17,6 +17,9 @@
 #include "app/output.hpp"
 #include "app/scenario.hpp"
 #include "app/simulation.hpp"
+#include "app/sweep.hpp"
+#include "app/sweep_processes.hpp"
+#include "app/validate.hpp"
 #include "model/irregularity.hpp"
 #include "model/modal_analysis.hpp"
 
@@ -88,6 +91,26 @@ int run_command(const RunArguments& args) {
     fmt::print("\nwrote {}/history.csv{} and summary.json\n", dir.string(), result.tyres.columns.empty() ? "" : ", tyres.csv");
   }
   return 0;
+}
+
+struct SweepArguments {
+  std::string sweep;
+  std::string out;
+  int jobs = 0;
+  bool resume = false;
+};
+
+/// docs/sweep.md. Under mpirun every rank reads the sweep file; only rank 0 reports its errors.
+int sweep_command(const SweepArguments& args) {
+  const auto processes = join_sweep_processes();
+  SweepDefinition sweep;
+  try {
+    sweep = load_sweep(args.sweep);
+  } catch (const ScenarioError&) {
+    if (processes->rank() != 0) return kBadInput;
+    throw;
+  }
+  return run_sweep(sweep, {args.out, args.jobs, args.resume}, *processes, std::cerr);
 }
 
 struct IrregularityArguments {
@@ -223,6 +246,32 @@ int main(int argc, char** argv) {
   modes->add_option("--out", modes_args.out, "Output folder (default out/<name>/)");
   modes->add_flag("--vehicle", modes_args.vehicle, "Modes of the vehicle alone on a rigid track");
 
+  SweepArguments sweep_args;
+  CLI::App* sweep = app.add_subcommand(
+      "sweep", "Run a scenario over a grid or list of cases: DIR/cases/<id>/, DIR/sweep.csv (docs/sweep.md)");
+  sweep->add_option("sweep", sweep_args.sweep, "Sweep file (TOML)")->required();
+  sweep->add_option("--out", sweep_args.out, "Output folder (empty or new, or this sweep's with --resume)")->required();
+  sweep->add_option("--jobs", sweep_args.jobs, "Cases run at once per process (default: all cores)")
+      ->check(CLI::Range(1, 4096));
+  sweep->add_flag("--resume", sweep_args.resume, "Continue an interrupted sweep in --out, skipping complete cases");
+
+  ValidateArguments validate_args;
+  CLI::App* validate = app.add_subcommand(
+      "validate", "Compare with measured records, or (no file) run the analytical cases: DIR/validation.csv and "
+                  "validation.png; exit 4 when a comparison fails (docs/measured.md)");
+  validate->add_option("cases", validate_args.cases, "Validation file (TOML) listing cases");
+  validate->add_option("--measured", validate_args.measured, "Measured record: peak table or time history (CSV)");
+  validate->add_option("--scenario", validate_args.scenario, "Scenario file (TOML) the record is compared with");
+  validate->add_option("--set", validate_args.sets, "Override a key of the scenario: section.key=value");
+  validate->add_option("--band", validate_args.band, "Band-pass edges LOW HIGH in Hz (0: no edge), zero phase")
+      ->expected(2);
+  validate->add_option("--order", validate_args.order, "Butterworth order of the band-pass (default 4)");
+  validate->add_option("--window", validate_args.window, "Time window START END in s (default: all)")->expected(2);
+  validate->add_option("--metric", validate_args.metric, "peak (default) or rms");
+  validate->add_option("--tolerance", validate_args.tolerance, "Relative tolerance where the file gives none (0.1)");
+  validate->add_option("--out", validate_args.out, "Output folder (default out/validate/)");
+  validate->add_flag("!--no-plot", validate_args.plot, "Write validation.csv only");
+
   IrregularityArguments irregularity_args;
   CLI::App* irregularity = app.add_subcommand(
       "irregularity", "Sample the scenario's track irregularity: DIR/profile.csv, psd.csv and irregularity.png");
@@ -247,6 +296,8 @@ int main(int argc, char** argv) {
     if (*run) return run_command(run_args);
     if (*modes) return modes_command(modes_args);
     if (*irregularity) return irregularity_command(irregularity_args);
+    if (*sweep) return sweep_command(sweep_args);
+    if (*validate) return validate_command(validate_args, MONOVBI_SOURCE_DIR);
   } catch (const ScenarioError& e) {
     fmt::print(std::cerr, "error: {}\n", e.what());
     return kBadInput;

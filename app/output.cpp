@@ -1,5 +1,7 @@
 #include "app/output.hpp"
 
+#include "app/comfort_summary.hpp"
+
 #include <fstream>
 #include <limits>
 #include <stdexcept>
@@ -49,6 +51,11 @@ nlohmann::ordered_json make_summary(const Simulation& simulation, const RunResul
       tyres[result.tyres.columns[j]] = {{"min_N", lowest}, {"max_N", highest}};
     }
   }
+  {
+    std::vector<std::string> bodies;
+    for (const VehicleBody& body : simulation.system().vehicle().bodies) bodies.push_back(body.name);
+    summary["comfort"] = comfort_summary(h, bodies, simulation.scenario().output.rate);
+  }
   const SolverCounters& c = result.counters;
   summary["solver"] = {{"name", result.solver_name},
                        {"wall_s", c.wall_s},
@@ -58,8 +65,11 @@ nlohmann::ordered_json make_summary(const Simulation& simulation, const RunResul
                        {"factorizations", c.factorizations},
                        {"symbolic_analyses", c.symbolic_analyses},
                        {"nonlinear_iterations", c.nonlinear_iterations},
-                       {"failures", c.failures}};
-  summary["units"] = {{"uz_max", "m"}, {"uy_max", "m"}, {"az_max", "m/s^2"}, {"ay_max", "m/s^2"}, {"wall_s", "s"}};
+                       {"failures", c.failures},
+                       {"mode_switches", c.mode_switches}};
+  summary["units"] = {{"uz_max", "m"}, {"uy_max", "m"}, {"az_max", "m/s^2"}, {"ay_max", "m/s^2"}, {"wall_s", "s"},
+                      {"sperling_vertical", "-"}, {"sperling_lateral", "-"}, {"aw_vertical", "m/s^2"},
+                      {"aw_lateral", "m/s^2"}, {"window_s", "s"}};
   return summary;
 }
 
@@ -89,9 +99,10 @@ void print_summary(std::ostream& out, const nlohmann::ordered_json& summary) {
   if (summary.contains("tyres")) {
     double lowest = std::numeric_limits<double>::infinity();
     std::string which;
-    for (const auto& [tyre, values] : summary["tyres"].items())
-      if (values["min_N"].get<double>() < lowest) lowest = values["min_N"].get<double>(), which = tyre;
-    fmt::print(out, "\nlowest tyre force {:.1f} kN ({}); all tyres in tyres.csv, minima in summary.json\n", lowest / 1e3,
+    for (const auto& [tyre, values] : summary["tyres"].items())  // radial forces; not the cornering ones
+      if (!tyre.ends_with(".lateral") && values["min_N"].get<double>() < lowest)
+        lowest = values["min_N"].get<double>(), which = tyre;
+    fmt::print(out, "\nlowest radial tyre force {:.1f} kN ({}); all tyres in tyres.csv, minima in summary.json\n", lowest / 1e3,
                which);
   }
   if (!summary["vehicles"].empty()) {
@@ -99,6 +110,7 @@ void print_summary(std::ostream& out, const nlohmann::ordered_json& summary) {
     for (const auto& [body, values] : summary["vehicles"].items())
       fmt::print(out, "{:<14}{:>14.4f}{:>14.4f}\n", body, values["az_max"].get<double>(), values["ay_max"].get<double>());
   }
+  if (summary.contains("comfort")) print_comfort(out, summary["comfort"]);
   const auto& s = summary["solver"];
   fmt::print(out, "\nsolver {}: {:.3f} s wall, {} steps, {} residual evals, {} Jacobians, {} factorizations, "
              "{} symbolic, {} iterations, {} failures\n",
@@ -106,6 +118,8 @@ void print_summary(std::ostream& out, const nlohmann::ordered_json& summary) {
              s["residual_evaluations"].get<long>(), s["jacobian_evaluations"].get<long>(),
              s["factorizations"].get<long>(), s["symbolic_analyses"].get<long>(),
              s["nonlinear_iterations"].get<long>(), s["failures"].get<long>());
+  if (const long switches = s["mode_switches"].get<long>(); switches > 0)
+    fmt::print(out, "{} mode switches (unilateral tyres lifting off or landing)\n", switches);
 }
 
 }  // namespace monovbi

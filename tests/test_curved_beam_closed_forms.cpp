@@ -1,4 +1,4 @@
-// Checks of the curved-beam closed forms themselves (tests/support/curved_beam.hpp): straight
+// Checks of the curved-beam closed forms themselves (validation/closed_forms/curved_beam.hpp): straight
 // and ring limits, the semicircle mechanism, the static series against the exact closed form,
 // reciprocity, symmetry and positivity; and the reference numbers for the PC track beam.
 
@@ -11,12 +11,12 @@
 
 #include <gtest/gtest.h>
 
-#include "tests/support/curved_beam.hpp"
+#include "validation/closed_forms/curved_beam.hpp"
 
 namespace monovbi {
 namespace {
 
-using namespace testing::curved_beam;
+using namespace closed_forms::curved_beam;
 
 constexpr double inf = std::numeric_limits<double>::infinity();
 

@@ -1,5 +1,5 @@
 // The bridge on a circular arc: chord elements with node frames against the closed forms
-// of a fork-supported circular girder (tests/support/curved_beam.hpp: out-of-plane
+// of a fork-supported circular girder (validation/closed_forms/curved_beam.hpp: out-of-plane
 // bending–torsion frequencies, static mid-span load), the straight limit R → ∞, and the
 // in-plane modes' convergence.
 
@@ -11,14 +11,14 @@
 
 #include "model/bridge.hpp"
 #include "model/modal_analysis.hpp"
-#include "tests/support/curved_beam.hpp"
+#include "validation/closed_forms/curved_beam.hpp"
 #include "tests/support/mode_families.hpp"
 #include "tests/support/sections.hpp"
 
 namespace monovbi {
 namespace {
 
-namespace cb = testing::curved_beam;
+namespace cb = closed_forms::curved_beam;
 using testing::in_plane_hz;
 using testing::out_of_plane_hz;
 

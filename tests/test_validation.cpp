@@ -7,7 +7,7 @@
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
-#include "tests/support/fryba.hpp"
+#include "validation/closed_forms/fryba.hpp"
 #include "tests/support/run_scenario.hpp"
 
 namespace monovbi {
@@ -18,7 +18,7 @@ using testing::max_abs;
 using testing::normalised_rms;
 using testing::run_scenario;
 
-using namespace testing::fryba;
+using namespace closed_forms::fryba;
 
 // The series reproduces the tabulated DAFs (to their three decimals).
 TEST(Fryba, ClosedFormReproducesTabulatedValues) {

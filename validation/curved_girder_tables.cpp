@@ -14,14 +14,14 @@
 
 #include "model/bridge.hpp"
 #include "model/modal_analysis.hpp"
-#include "tests/support/curved_beam.hpp"
+#include "validation/closed_forms/curved_beam.hpp"
 #include "tests/support/mode_families.hpp"
 #include "tests/support/sections.hpp"
 
 namespace {
 
 using namespace monovbi;
-namespace cb = testing::curved_beam;
+namespace cb = closed_forms::curved_beam;
 constexpr double L = 20.0;
 
 Bridge arc(double R, int elements) {

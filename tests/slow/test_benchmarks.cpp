@@ -5,13 +5,13 @@
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
-#include "tests/support/fryba.hpp"
+#include "validation/closed_forms/fryba.hpp"
 #include "tests/support/run_scenario.hpp"
 
 namespace monovbi {
 namespace {
 
-using namespace testing::fryba;
+using namespace closed_forms::fryba;
 using testing::column_until;
 using testing::max_abs;
 using testing::normalised_rms;

@@ -89,7 +89,7 @@
 #include <utility>
 #include <vector>
 
-namespace monovbi::testing::curved_beam {
+namespace monovbi::closed_forms::curved_beam {
 
 inline constexpr double pi = std::numbers::pi;
 
@@ -344,4 +344,4 @@ inline StaticResponse static_response_series(double P, double a, double x, doubl
   return r;
 }
 
-}  // namespace monovbi::testing::curved_beam
+}  // namespace monovbi::closed_forms::curved_beam

@@ -6,7 +6,7 @@
 #include <cmath>
 #include <numbers>
 
-namespace monovbi::testing::fryba {
+namespace monovbi::closed_forms::fryba {
 
 constexpr double pi = std::numbers::pi;
 // Frýba's beam (scenarios/fryba.toml): L = 25 m, EI = 2.87e9 × 2.9 N·m², m = 2303 kg/m.
@@ -36,4 +36,4 @@ inline double fryba_daf(double alpha) {
   return best;
 }
 
-}  // namespace monovbi::testing::fryba
+}  // namespace monovbi::closed_forms::fryba

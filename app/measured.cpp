@@ -1,0 +1,329 @@
+#include "app/measured.hpp"
+
+#include <fmt/format.h>
+#include <toml++/toml.h>
+
+#include <charconv>
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <set>
+
+namespace monovbi {
+
+namespace {
+
+[[noreturn]] void fail_at(const std::filesystem::path& file, int line, const std::string& message) {
+  throw ScenarioError(fmt::format("{}:{}: {}", file.string(), line, message));
+}
+
+std::string trim(std::string_view s) {
+  const auto begin = s.find_first_not_of(" \t\r");
+  if (begin == std::string_view::npos) return "";
+  return std::string(s.substr(begin, s.find_last_not_of(" \t\r") - begin + 1));
+}
+
+std::vector<std::string> split_csv(const std::string& line) {
+  std::vector<std::string> fields;
+  std::size_t start = 0;
+  for (;;) {
+    const std::size_t comma = line.find(',', start);
+    fields.push_back(
+        trim(std::string_view(line).substr(start, comma == std::string::npos ? std::string::npos : comma - start)));
+    if (comma == std::string::npos) return fields;
+    start = comma + 1;
+  }
+}
+
+/// A finite number filling the whole field, or nullopt.
+std::optional<double> parse_number(const std::string& field) {
+  double value = 0.0;
+  const char* end = field.data() + field.size();
+  const auto [ptr, ec] = std::from_chars(field.data(), end, value);
+  if (ec != std::errc() || ptr != end || !std::isfinite(value)) return std::nullopt;
+  return value;
+}
+
+double number_at(const std::filesystem::path& file, int line, const std::string& what, const std::string& field) {
+  const auto value = parse_number(field);
+  if (!value) fail_at(file, line, fmt::format("{}: '{}' is not a finite number", what, field));
+  return *value;
+}
+
+/// SI factor of a unit, with the quantity it measures.
+struct UnitFactor {
+  Quantity quantity;
+  double factor;
+};
+const std::map<std::string, UnitFactor>& units() {
+  static const std::map<std::string, UnitFactor> table = {
+      {"m/s^2", {Quantity::acceleration, 1.0}},
+      {"m/s2", {Quantity::acceleration, 1.0}},
+      {"mm/s^2", {Quantity::acceleration, 1e-3}},
+      {"g", {Quantity::acceleration, 9.80665}},
+      {"m", {Quantity::displacement, 1.0}},
+      {"mm", {Quantity::displacement, 1e-3}},
+      {"N", {Quantity::force, 1.0}},
+      {"kN", {Quantity::force, 1e3}},
+  };
+  return table;
+}
+
+/// The SI factor of `unit` for `channel`; fails when the unit is unknown or measures
+/// another quantity than the channel.
+double unit_factor(const std::filesystem::path& file, int line, const std::string& channel, const std::string& unit) {
+  const auto it = units().find(unit);
+  if (it == units().end())
+    fail_at(file, line, fmt::format("unit '{}' is not one of m/s^2, m/s2, mm/s^2, g, m, mm, N, kN", unit));
+  if (it->second.quantity != quantity_of(channel))
+    fail_at(
+        file, line,
+        fmt::format("unit '{}' does not fit channel '{}' (expected {})", unit, channel, si_unit(quantity_of(channel))));
+  return it->second.factor;
+}
+
+void check_channel(const std::filesystem::path& file, int line, const std::string& channel) {
+  const bool ok = !channel.empty() && channel.find_first_of(" \t\"'") == std::string::npos && channel != "t";
+  if (!ok) fail_at(file, line, fmt::format("channel '{}' is not a history.csv column name", channel));
+}
+
+struct Lines {
+  std::vector<std::pair<int, std::string>> data;            ///< non-comment, non-empty lines
+  std::map<std::string, std::pair<int, std::string>> meta;  ///< "# key = value" of known keys
+};
+
+Lines read_lines(const std::filesystem::path& file) {
+  std::ifstream in(file);
+  if (!in) throw ScenarioError(fmt::format("{}: cannot open the measured file", file.string()));
+  static const std::set<std::string> known = {"sampling_rate_hz", "t0_s", "speed_kmh", "unit"};
+  Lines lines;
+  std::string text;
+  for (int number = 1; std::getline(in, text); ++number) {
+    const std::string line = trim(text);
+    if (line.empty()) continue;
+    if (line.front() == '#') {
+      const auto eq = line.find('=');
+      if (eq == std::string::npos) continue;
+      const std::string key = trim(std::string_view(line).substr(1, eq - 1));
+      if (!known.count(key)) continue;  // free text
+      if (lines.meta.count(key)) fail_at(file, number, fmt::format("'{}' given twice", key));
+      lines.meta[key] = {number, trim(std::string_view(line).substr(eq + 1))};
+      continue;
+    }
+    lines.data.emplace_back(number, line);
+  }
+  return lines;
+}
+
+PeakTable read_peak_table(const std::filesystem::path& file, const Lines& lines) {
+  if (lines.data.empty()) fail_at(file, 1, "no header line (expected speed_kmh,channel,value,unit[,tolerance])");
+  const auto& [header_line, header_text] = lines.data.front();
+  const std::vector<std::string> header = split_csv(header_text);
+  std::map<std::string, std::size_t> at;
+  for (std::size_t j = 0; j < header.size(); ++j) {
+    static const std::set<std::string> allowed = {"speed_kmh", "channel", "value", "unit", "tolerance"};
+    if (!allowed.count(header[j]))
+      fail_at(file, header_line,
+              fmt::format("column '{}' is not one of speed_kmh, channel, value, unit, tolerance "
+                          "(a time history needs a '# sampling_rate_hz = …' line)",
+                          header[j]));
+    if (!at.emplace(header[j], j).second) fail_at(file, header_line, fmt::format("column '{}' given twice", header[j]));
+  }
+  for (const char* required : {"speed_kmh", "channel", "value", "unit"})
+    if (!at.count(required)) fail_at(file, header_line, fmt::format("column '{}' is missing", required));
+  PeakTable table{file, {}};
+  for (std::size_t k = 1; k < lines.data.size(); ++k) {
+    const auto& [line, text] = lines.data[k];
+    const std::vector<std::string> f = split_csv(text);
+    if (f.size() != header.size())
+      fail_at(file, line, fmt::format("{} fields, expected {} ('{}')", f.size(), header.size(), text));
+    PeakRow row;
+    row.line = line;
+    row.speed_kmh = number_at(file, line, "speed_kmh", f[at["speed_kmh"]]);
+    if (!(row.speed_kmh > 0)) fail_at(file, line, fmt::format("speed_kmh: {} must be positive", f[at["speed_kmh"]]));
+    row.channel = f[at["channel"]];
+    check_channel(file, line, row.channel);
+    const double factor = unit_factor(file, line, row.channel, f[at["unit"]]);
+    row.value = factor * number_at(file, line, "value", f[at["value"]]);
+    if (at.count("tolerance") && !f[at["tolerance"]].empty()) {
+      const double tolerance = number_at(file, line, "tolerance", f[at["tolerance"]]);
+      if (tolerance < 0) fail_at(file, line, fmt::format("tolerance: {} must not be negative", f[at["tolerance"]]));
+      row.tolerance = factor * tolerance;
+    }
+    table.rows.push_back(row);
+  }
+  if (table.rows.empty()) fail_at(file, header_line, "the table has no rows");
+  return table;
+}
+
+MeasuredHistory read_history(const std::filesystem::path& file, const Lines& lines) {
+  MeasuredHistory h;
+  h.file = file;
+  auto meta_number = [&](const std::string& key) -> std::optional<double> {
+    const auto it = lines.meta.find(key);
+    if (it == lines.meta.end()) return std::nullopt;
+    return number_at(file, it->second.first, key, it->second.second);
+  };
+  h.sample_rate_hz = *meta_number("sampling_rate_hz");
+  if (!(h.sample_rate_hz > 0))
+    fail_at(file, lines.meta.at("sampling_rate_hz").first,
+            fmt::format("sampling_rate_hz: {} must be positive", h.sample_rate_hz));
+  h.t0 = meta_number("t0_s").value_or(0.0);
+  h.speed_kmh = meta_number("speed_kmh");
+  if (h.speed_kmh && !(*h.speed_kmh > 0))
+    fail_at(file, lines.meta.at("speed_kmh").first, fmt::format("speed_kmh: {} must be positive", *h.speed_kmh));
+  const std::string unit = lines.meta.count("unit") ? lines.meta.at("unit").second : "m/s^2";
+  const int unit_line = lines.meta.count("unit") ? lines.meta.at("unit").first : 0;
+  if (lines.data.empty()) fail_at(file, 1, "no header line of channel names");
+  h.header_line = lines.data.front().first;
+  h.channels = split_csv(lines.data.front().second);
+  std::vector<double> factors;
+  std::set<std::string> seen;
+  for (const std::string& channel : h.channels) {
+    check_channel(file, h.header_line, channel);
+    if (!seen.insert(channel).second) fail_at(file, h.header_line, fmt::format("channel '{}' given twice", channel));
+    factors.push_back(unit_factor(file, unit_line ? unit_line : h.header_line, channel, unit));
+  }
+  h.values.assign(h.channels.size(), {});
+  for (std::size_t k = 1; k < lines.data.size(); ++k) {
+    const auto& [line, text] = lines.data[k];
+    const std::vector<std::string> f = split_csv(text);
+    if (f.size() != h.channels.size())
+      fail_at(file, line, fmt::format("{} fields, expected {} ('{}')", f.size(), h.channels.size(), text));
+    for (std::size_t j = 0; j < f.size(); ++j)
+      h.values[j].push_back(factors[j] * number_at(file, line, h.channels[j], f[j]));
+  }
+  if (h.values.front().size() < 2) fail_at(file, h.header_line, "a time history needs at least two samples");
+  return h;
+}
+
+template <class T>
+T table_value(const toml::table& table, const std::string& key, const std::string& where, const char* expected) {
+  const toml::node* node = table.get(key);
+  if constexpr (std::is_same_v<T, double>) {
+    if (node->is_number() && std::isfinite(node->value<double>().value())) return node->value<double>().value();
+  } else if constexpr (std::is_same_v<T, std::string>) {
+    if (node->is_string()) return node->value<std::string>().value();
+  } else {
+    if (node->is_integer()) return static_cast<T>(node->value<std::int64_t>().value());
+  }
+  throw ScenarioError(fmt::format("{}.{}: expected {}", where, key, expected));
+}
+
+std::pair<double, double> number_pair(const toml::table& table, const std::string& key, const std::string& where) {
+  const toml::array* array = table.get(key)->as_array();
+  if (!array || array->size() != 2 || !array->get(0)->is_number() || !array->get(1)->is_number())
+    throw ScenarioError(fmt::format("{}.{}: expected two numbers [low, high]", where, key));
+  return {array->get(0)->value<double>().value(), array->get(1)->value<double>().value()};
+}
+
+}  // namespace
+
+Quantity quantity_of(const std::string& channel) {
+  auto ends_with = [&](const char* suffix) { return channel.ends_with(suffix); };
+  if (ends_with(".az") || ends_with(".ay")) return Quantity::acceleration;
+  if (ends_with(".uz") || ends_with(".uy")) return Quantity::displacement;
+  return Quantity::force;
+}
+
+const char* si_unit(Quantity quantity) {
+  switch (quantity) {
+    case Quantity::acceleration:
+      return "m/s^2";
+    case Quantity::displacement:
+      return "m";
+    case Quantity::force:
+      return "N";
+  }
+  return "";
+}
+
+const char* to_string(Processing::Metric metric) { return metric == Processing::Metric::peak ? "peak" : "rms"; }
+
+MeasuredRecord read_measured(const std::filesystem::path& file) {
+  const Lines lines = read_lines(file);
+  if (lines.meta.count("sampling_rate_hz")) return read_history(file, lines);
+  for (const char* key : {"t0_s", "speed_kmh", "unit"})
+    if (lines.meta.count(key))
+      fail_at(file, lines.meta.at(key).first,
+              fmt::format("'{}' belongs to a time history, which needs a '# sampling_rate_hz = …' line", key));
+  return read_peak_table(file, lines);
+}
+
+void check_processing(const Processing& p, const std::string& where) {
+  if (p.band_low_hz < 0 || p.band_high_hz < 0 || (p.band_high_hz > 0 && p.band_low_hz >= p.band_high_hz))
+    throw ScenarioError(fmt::format("{}: band [{:g}, {:g}] Hz must be increasing, non-negative edges (0: none)", where,
+                                    p.band_low_hz, p.band_high_hz));
+  if (p.filter_order < 1 || p.filter_order > 12)
+    throw ScenarioError(fmt::format("{}: filter order {} must be 1–12", where, p.filter_order));
+  if (p.window.start < 0 || (p.window.end && *p.window.end <= p.window.start))
+    throw ScenarioError(fmt::format("{}: window [{:g}, {:g}] s must be increasing and start at t ≥ 0", where,
+                                    p.window.start, p.window.end.value_or(0.0)));
+  if (!(p.tolerance >= 0))
+    throw ScenarioError(fmt::format("{}: tolerance {:g} must not be negative", where, p.tolerance));
+}
+
+std::vector<ValidationCase> read_validation_file(const std::filesystem::path& file) {
+  if (!std::ifstream(file)) throw ScenarioError(fmt::format("{}: cannot open the validation file", file.string()));
+  toml::table root;
+  try {
+    root = toml::parse_file(file.string());
+  } catch (const toml::parse_error& error) {
+    const auto& where = error.source().begin;
+    throw ScenarioError(fmt::format("{}:{}:{}: {}", file.string(), where.line, where.column, error.description()));
+  }
+  for (const auto& [key, node] : root)
+    if (key.str() != "case")
+      throw ScenarioError(fmt::format("{}: {}: unknown key (expected [[case]] tables)", file.string(), key.str()));
+  const toml::array* cases = root.get_as<toml::array>("case");
+  if (!cases || cases->empty() || !cases->is_array_of_tables())
+    throw ScenarioError(fmt::format("{}: case: expected one or more [[case]] tables", file.string()));
+  const std::filesystem::path base = file.parent_path();
+  std::vector<ValidationCase> out;
+  for (std::size_t i = 0; i < cases->size(); ++i) {
+    const toml::table& t = *cases->get(i)->as_table();
+    const std::string where = fmt::format("{}: case[{}]", file.string(), i + 1);
+    static const std::set<std::string> allowed = {"name",         "scenario", "measured", "set",      "band_hz",
+                                                  "filter_order", "window_s", "metric",   "tolerance"};
+    for (const auto& [key, node] : t)
+      if (!allowed.count(std::string(key.str())))
+        throw ScenarioError(
+            fmt::format("{}.{}: unknown key (allowed: name, scenario, measured, set, band_hz, "
+                        "filter_order, window_s, metric, tolerance)",
+                        where, key.str()));
+    for (const char* required : {"scenario", "measured"})
+      if (!t.contains(required)) throw ScenarioError(fmt::format("{}.{}: missing (required)", where, required));
+    ValidationCase c;
+    c.name = t.contains("name") ? table_value<std::string>(t, "name", where, "a string") : fmt::format("case{}", i + 1);
+    c.scenario = (base / table_value<std::string>(t, "scenario", where, "a path (string)")).lexically_normal();
+    c.measured = (base / table_value<std::string>(t, "measured", where, "a path (string)")).lexically_normal();
+    if (t.contains("set")) {
+      const toml::array* sets = t.get("set")->as_array();
+      if (!sets) throw ScenarioError(fmt::format("{}.set: expected an array of \"key=value\" strings", where));
+      for (const toml::node& s : *sets) {
+        if (!s.is_string())
+          throw ScenarioError(fmt::format("{}.set: expected an array of \"key=value\" strings", where));
+        c.overrides.push_back(parse_override(s.value<std::string>().value()));
+      }
+    }
+    Processing& p = c.processing;
+    if (t.contains("band_hz")) std::tie(p.band_low_hz, p.band_high_hz) = number_pair(t, "band_hz", where);
+    if (t.contains("filter_order")) p.filter_order = table_value<int>(t, "filter_order", where, "an integer");
+    if (t.contains("window_s")) {
+      const auto [start, end] = number_pair(t, "window_s", where);
+      p.window = {start, end};
+    }
+    if (t.contains("metric")) {
+      const std::string metric = table_value<std::string>(t, "metric", where, "\"peak\" or \"rms\"");
+      if (metric != "peak" && metric != "rms")
+        throw ScenarioError(fmt::format("{}.metric: '{}' is not \"peak\" or \"rms\"", where, metric));
+      p.metric = metric == "peak" ? Processing::Metric::peak : Processing::Metric::rms;
+    }
+    if (t.contains("tolerance")) p.tolerance = table_value<double>(t, "tolerance", where, "a number (relative)");
+    check_processing(p, where);
+    out.push_back(std::move(c));
+  }
+  return out;
+}
+
+}  // namespace monovbi

@@ -1,0 +1,51 @@
+#!/usr/bin/python3
+"""Plots DIR/validation.csv written by `monovbi validate` into DIR/validation.png.
+
+One row per comparison: the simulated value over the reference (measurement or closed
+form), with the tolerance band 1 ± tolerance/|reference| shaded; green passes, red fails.
+
+Usage: /usr/bin/python3 scripts/plot_validation.py DIR
+"""
+import csv
+import math
+import os
+import sys
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+
+def main():
+    out = Path(sys.argv[1])
+    with open(out / "validation.csv") as f:
+        rows = list(csv.DictReader(f))
+    n = len(rows)
+    fig, ax = plt.subplots(figsize=(10, 0.9 + 0.32 * n))
+    labels = []
+    for i, r in enumerate(rows):
+        y = n - 1 - i
+        reference, simulated, tolerance = float(r["reference"]), float(r["simulated"]), float(r["tolerance"])
+        band = tolerance / abs(reference) if reference else float("nan")
+        ratio = simulated / reference if reference else float("nan")
+        ax.fill_betweenx([y - 0.35, y + 0.35], 1 - band, 1 + band, color="0.85", lw=0)
+        colour = "tab:green" if r["pass"] == "PASS" else "tab:red"
+        if math.isfinite(ratio):
+            ax.plot([ratio], [y], "o", color=colour, ms=6)
+        speed = f" @ {float(r['speed_kmh']):.0f} km/h" if r["speed_kmh"] else ""
+        labels.append(f"{r['case']}: {r['quantity']}{speed}  [{r['pass']}]")
+    ax.axvline(1.0, color="k", lw=0.8)
+    ax.set_yticks(range(n - 1, -1, -1), labels, fontsize=8)
+    ax.set_xlabel("simulated / reference (grey: tolerance band)")
+    ax.set_title(f"monovbi validate: {sum(r['pass'] == 'PASS' for r in rows)} of {n} pass")
+    ax.grid(axis="x", alpha=0.3)
+    fig.tight_layout()
+    temporary = out / "validation.partial.png"
+    fig.savefig(temporary, dpi=110)
+    os.replace(temporary, out / "validation.png")
+
+
+if __name__ == "__main__":
+    main()
