@@ -23,3 +23,12 @@ target_include_directories(bench_irregularity PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(bench_irregularity PRIVATE monovbi_app benchmark::benchmark)
 target_compile_definitions(bench_irregularity PRIVATE MONOVBI_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_compile_options(bench_irregularity PRIVATE ${MONOVBI_WARNINGS})
+
+# bench_coupled  Google Benchmark: one step's pieces on the default scenario (1 and 4 cars;
+#                4 cars on 30 and 100 spans): residual, tangent, tyre forces, switching
+#                functions, KLU analysis, factorization and solve of the Newton matrix.
+add_executable(bench_coupled bench_coupled.cpp)
+target_include_directories(bench_coupled PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(bench_coupled PRIVATE monovbi_app benchmark::benchmark)
+target_compile_definitions(bench_coupled PRIVATE MONOVBI_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_compile_options(bench_coupled PRIVATE ${MONOVBI_WARNINGS})
