@@ -77,9 +77,27 @@ double sperling_correction(Axis axis, double f) {
   return f <= 5.4 ? 0.8 * f * f : f <= 26.0 ? 650.0 / (f * f) : 1.0;
 }
 
+namespace {
+
+/// The largest m ≤ n whose prime factors are all 2, 3, 5 or 7: kissfft's DFT of a length with
+/// a large prime factor costs O(n·p) (a 8411-sample record, 13·647, took longer than the
+/// whole staggered solve of it). Such lengths lie within a few per cent of any n.
+std::size_t fft_friendly_length(std::size_t n) {
+  for (std::size_t m = n; m > 1; --m) {
+    std::size_t r = m;
+    for (std::size_t p : {2u, 3u, 5u, 7u})
+      while (r % p == 0) r /= p;
+    if (r == 1) return m;
+  }
+  return n;
+}
+
+}  // namespace
+
 double sperling_index(const Record& acceleration, Axis axis) {
   const double fs = acceleration.sample_rate_hz;
-  const std::size_t n = acceleration.x.size();
+  // The record's first n samples, n FFT-friendly: the last (at most a few per cent) are left out.
+  const std::size_t n = fft_friendly_length(acceleration.x.size());
   if (!(fs > 2 * kSperlingHighHz))
     throw std::invalid_argument(
         fmt::format("Sperling index needs a sampling rate above {:g} Hz, got {:g} Hz", 2 * kSperlingHighHz, fs));
@@ -87,7 +105,7 @@ double sperling_index(const Record& acceleration, Axis axis) {
     throw std::invalid_argument(fmt::format("Sperling index needs a record of at least {:g} s, got {:g} s",
                                             1.0 / kSperlingLowHz, static_cast<double>(n) / fs));
   double mean = 0.0;
-  for (double v : acceleration.x) mean += v;
+  for (std::size_t i = 0; i < n; ++i) mean += acceleration.x[i];
   mean /= static_cast<double>(n);
   std::vector<double> x(n);
   for (std::size_t i = 0; i < n; ++i) x[i] = acceleration.x[i] - mean;
