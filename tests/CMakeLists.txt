@@ -21,3 +21,12 @@ monovbi_test_executable(monovbi_tests fast ${fast_sources})
 if(slow_sources AND MONOVBI_SLOW_TESTS)
   monovbi_test_executable(monovbi_slow_tests slow ${slow_sources})
 endif()
+
+# The paper's studies, cut down (validation/jiaoxin/run_studies.sh --quick): the sweeps,
+# the plots and the trend report run end to end.
+if(MONOVBI_SLOW_TESTS)
+  add_test(NAME JiaoxinStudies.QuickSubset
+           COMMAND ${PROJECT_SOURCE_DIR}/validation/jiaoxin/run_studies.sh --quick ${PROJECT_BINARY_DIR}/studies-quick)
+  set_tests_properties(JiaoxinStudies.QuickSubset PROPERTIES LABELS slow
+                       ENVIRONMENT "MONOVBI=$<TARGET_FILE:monovbi>")
+endif()
