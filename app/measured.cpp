@@ -1,4 +1,5 @@
 #include "app/measured.hpp"
+#include "app/toml_file.hpp"
 
 #include <fmt/format.h>
 #include <toml++/toml.h>
@@ -265,13 +266,7 @@ void check_processing(const Processing& p, const std::string& where) {
 
 std::vector<ValidationCase> read_validation_file(const std::filesystem::path& file) {
   if (!std::ifstream(file)) throw ScenarioError(fmt::format("{}: cannot open the validation file", file.string()));
-  toml::table root;
-  try {
-    root = toml::parse_file(file.string());
-  } catch (const toml::parse_error& error) {
-    const auto& where = error.source().begin;
-    throw ScenarioError(fmt::format("{}:{}:{}: {}", file.string(), where.line, where.column, error.description()));
-  }
+  const toml::table root = parse_toml_file(file);
   for (const auto& [key, node] : root)
     if (key.str() != "case")
       throw ScenarioError(fmt::format("{}: {}: unknown key (expected [[case]] tables)", file.string(), key.str()));

@@ -1,4 +1,5 @@
 #include "app/scenario.hpp"
+#include "app/toml_file.hpp"
 
 #include "model/irregularity.hpp"
 #include "model/monorail.hpp"
@@ -516,13 +517,7 @@ Override parse_override(const std::string& assignment) {
 }
 
 Scenario load_scenario(const std::filesystem::path& file, const std::vector<Override>& overrides) {
-  toml::table root;
-  try {
-    root = toml::parse_file(file.string());
-  } catch (const toml::parse_error& error) {
-    const auto& where = error.source().begin;
-    throw ScenarioError(fmt::format("{}:{}:{}: {}", file.string(), where.line, where.column, error.description()));
-  }
+  toml::table root = parse_toml_file(file);  // the overrides are applied to it
   std::set<std::string> overridden;
   for (const Override& o : overrides) {
     apply_override(root, o, file.string());

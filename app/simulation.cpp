@@ -195,17 +195,20 @@ Vector Simulation::initial_state() const {
   const Index n = system_->size();
   const Vector zero = Vector::Zero(n);
   Vector r(n), u = zero;
+  system_->set_modes(std::vector<int>(system_->mode_count(), 1));  // every tyre down: nothing left from a run
   for (std::size_t pass = 0; pass <= system_->mode_count(); ++pass) {
     system_->residual(0.0, zero, zero, zero, r);
     if (r.lpNorm<Eigen::Infinity>() == 0.0) return zero;
     SparseMatrix K;
     system_->tangent(0.0, zero, zero, {0.0, 0.0, 1.0}, K);
     Eigen::SparseLU<SparseMatrix> lu(K);
-    if (lu.info() != Eigen::Success) throw std::runtime_error("static equilibrium at t = 0: singular stiffness");
+    if (lu.info() != Eigen::Success)
+      throw SolverError(0.0, "", "STATIC_EQUILIBRIUM", "static equilibrium at t = 0: singular stiffness");
     u = lu.solve(-r);
     if (!modes_from_signs(*system_, 0.0, u, zero)) return u;
   }
-  throw std::runtime_error("static equilibrium at t = 0: the unilateral tyres' contact set does not settle");
+  throw SolverError(0.0, "", "STATIC_EQUILIBRIUM",
+                    "static equilibrium at t = 0: the unilateral tyres' contact set does not settle");
 }
 
 RunResult Simulation::run() const {

@@ -1,4 +1,5 @@
 #include "app/sweep.hpp"
+#include "app/toml_file.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -215,13 +216,7 @@ std::string display_value(const std::string& toml_text) {
 }
 
 SweepDefinition load_sweep(const std::filesystem::path& file) {
-  toml::table root;
-  try {
-    root = toml::parse_file(file.string());
-  } catch (const toml::parse_error& error) {
-    const auto& where = error.source().begin;
-    throw ScenarioError(fmt::format("{}:{}:{}: {}", file.string(), where.line, where.column, error.description()));
-  }
+  const toml::table root = parse_toml_file(file);
   SweepReader reader(file);
   SweepDefinition sweep;
   sweep.file = file;

@@ -18,6 +18,7 @@
 #include <toml++/toml.h>
 
 #include "app/output.hpp"
+#include "app/toml_file.hpp"
 #include "app/simulation.hpp"
 #include "app/sweep.hpp"
 #include "app/sweep_processes.hpp"
@@ -53,7 +54,7 @@ void write_file_atomically(const fs::path& path, const std::string& content) {
 /// case with its values. The sweep file's own path and comments may change.
 nlohmann::ordered_json definition_of(const SweepDefinition& sweep) {
   std::ostringstream scenario;
-  scenario << toml::parse_file(sweep.scenario.string());
+  scenario << parse_toml_file(sweep.scenario);
   nlohmann::ordered_json fixed = nlohmann::ordered_json::array();
   for (const Override& o : sweep.fixed) fixed.push_back({o.key, o.value});
   nlohmann::ordered_json cases = nlohmann::ordered_json::array();

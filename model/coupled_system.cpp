@@ -255,13 +255,12 @@ void CoupledSystem::residual(double t, const Vector& u, const Vector& v, const V
     // The vehicle's weight balances the preload, so only the dynamic part moves it.
     for (auto [i, w] : vehicle_.contacts[k].vehicle_weights) r[v0 + i] -= w * dynamic;
   }
-  if (rolling())
-    for (std::size_t j = 0; j < vehicle_.rolling_tyres.size(); ++j) {
-      if (lifted(vehicle_.rolling_tyres[j].contact)) continue;  // no load, no grip
-      const RollingRows rows = rolling_rows(j, t);
-      const double alpha = slip_angle(j, t, rows, u, v);
-      for_each_slip_reaction(j, rows, [&](Index i, double R) { r[i] += R * alpha; });
-    }
+  for (std::size_t j = 0; j < vehicle_.rolling_tyres.size(); ++j) {
+    if (!grips(j)) continue;  // at rest, or lifted off: no load, no grip
+    const RollingRows rows = rolling_rows(j, t);
+    const double alpha = slip_angle(j, t, rows, u, v);
+    for_each_slip_reaction(j, rows, [&](Index i, double R) { r[i] += R * alpha; });
+  }
   add_curve_loads(t, r, v0, -1.0);  // r = … − f: in place, no allocation in the residual
 }
 
@@ -286,16 +285,15 @@ void CoupledSystem::tangent(double t, const Vector&, const Vector&, TangentCoeff
         triplets.emplace_back(i, j, c.stiffness * du + c.damping * dv);
       }
   }
-  if (rolling())
-    for (std::size_t j = 0; j < vehicle_.rolling_tyres.size(); ++j) {
-      if (lifted(vehicle_.rolling_tyres[j].contact)) continue;
-      const RollingRows rows = rolling_rows(j, t);
-      const Index heading = v0 + vehicle_.rolling_tyres[j].heading;
-      for_each_slip_reaction(j, rows, [&](Index i, double R) {
-        for_each_slip_rate(j, rows, [&](Index k, double rate) { triplets.emplace_back(i, k, c.damping * R * rate); });
-        triplets.emplace_back(i, heading, -c.stiffness * R);
-      });
-    }
+  for (std::size_t j = 0; j < vehicle_.rolling_tyres.size(); ++j) {
+    if (!grips(j)) continue;
+    const RollingRows rows = rolling_rows(j, t);
+    const Index heading = v0 + vehicle_.rolling_tyres[j].heading;
+    for_each_slip_reaction(j, rows, [&](Index i, double R) {
+      for_each_slip_rate(j, rows, [&](Index k, double rate) { triplets.emplace_back(i, k, c.damping * R * rate); });
+      triplets.emplace_back(i, heading, -c.stiffness * R);
+    });
+  }
   SparseMatrix contacts(size(), size());
   contacts.setFromTriplets(triplets.begin(), triplets.end());
   G = c.mass * mass_matrix_ + c.damping * damping_ + c.stiffness * stiffness_ + contacts;
@@ -355,9 +353,7 @@ void CoupledSystem::interaction_forces(double t, const Vector& u, const Vector& 
     F[static_cast<Index>(k)] = vehicle_.contacts[k].preload + dynamic_force(k, t, contact_row(k, t), u, v);
   for (std::size_t j = 0; j < vehicle_.rolling_tyres.size(); ++j)
     F[static_cast<Index>(contacts + j)] =
-        rolling() && !lifted(vehicle_.rolling_tyres[j].contact)
-            ? vehicle_.rolling_tyres[j].cornering_stiffness * slip_angle(j, t, rolling_rows(j, t), u, v)
-            : 0.0;
+        grips(j) ? vehicle_.rolling_tyres[j].cornering_stiffness * slip_angle(j, t, rolling_rows(j, t), u, v) : 0.0;
 }
 
 std::vector<std::string> CoupledSystem::interaction_force_names() const {

@@ -90,6 +90,8 @@ class CoupledSystem final : public SecondOrderSystem {
                                   const Vector& v) const;
   /// Whether the rolling tyres' forces are in the model: the train rolls (v > 0).
   [[nodiscard]] bool rolling() const { return vehicle_.speed > 0.0 && !vehicle_.rolling_tyres.empty(); }
+  /// Whether rolling tyre j grips now: the train rolls and the tyre is not lifted off.
+  [[nodiscard]] bool grips(std::size_t j) const { return rolling() && !lifted(vehicle_.rolling_tyres[j].contact); }
   /// ∂r/∂α of rolling tyre j: r gains α times these terms (system indices).
   template <class Visit>
   void for_each_slip_reaction(std::size_t j, const RollingRows& rows, Visit&& visit) const;
@@ -116,7 +118,9 @@ class CoupledSystem final : public SecondOrderSystem {
   SparseMatrix vehicle_contact_stiffness_, vehicle_contact_damping_;  // Σ k·BᵀB, Σ c·BᵀB
   std::vector<Subsystem> subsystems_;
   std::vector<std::size_t> unilateral_;  // the contacts that can lift off, one mode each
-  mutable std::vector<char> lifted_;     // per contact; the system's only mutable state (its modes)
+  // Per contact; the system's only mutable state (its modes): a CoupledSystem is not to be
+  // shared by two runs at once (each sweep case builds its own).
+  mutable std::vector<char> lifted_;
 };
 
 }  // namespace monovbi

@@ -30,14 +30,23 @@ void accelerations_from_equations_of_motion(const SecondOrderSystem& system, dou
   a = -a.cwiseQuotient(system.mass_diagonal());
 }
 
-bool modes_from_signs(const SecondOrderSystem& system, double t, const Vector& u, const Vector& v) {
+bool modes_from_signs(const SecondOrderSystem& system, double t, const Vector& u, const Vector& v,
+                      ModeUpdate update, ModeScratch& scratch) {
   const std::size_t count = system.mode_count();
   if (count == 0) return false;
-  std::vector<double> g(count);
-  system.switching_functions(t, u, v, g);
-  std::vector<int> direction(count);
-  std::transform(g.begin(), g.end(), direction.begin(), [](double x) { return x > 0.0 ? 1 : x < 0.0 ? -1 : 0; });
-  return system.set_modes(direction);
+  scratch.values.resize(count);
+  scratch.directions.resize(count);
+  system.switching_functions(t, u, v, scratch.values);
+  const int at_zero = update == ModeUpdate::all ? 1 : 0;
+  std::transform(scratch.values.begin(), scratch.values.end(), scratch.directions.begin(),
+                 [at_zero](double g) { return g > 0.0 ? 1 : g < 0.0 ? -1 : at_zero; });
+  return system.set_modes(scratch.directions);
+}
+
+bool modes_from_signs(const SecondOrderSystem& system, double t, const Vector& u, const Vector& v,
+                      ModeUpdate update) {
+  ModeScratch scratch;
+  return modes_from_signs(system, t, u, v, update, scratch);
 }
 
 }  // namespace monovbi

@@ -77,8 +77,22 @@ const std::vector<std::string>& integrator_names();
 void accelerations_from_equations_of_motion(const SecondOrderSystem& system, double t,
                                             const Vector& u, const Vector& v, Vector& a);
 
-/// Sets every mode of the system from the sign of its switching function at (t, u, v): on
-/// where it is positive, off where negative. Returns whether any mode changed.
-bool modes_from_signs(const SecondOrderSystem& system, double t, const Vector& u, const Vector& v);
+/// Which modes a sign test sets: where a switching function is exactly zero, `changed`
+/// leaves the mode as it is (a step ending on the switch), `all` turns it on (the start of
+/// a run: nothing is left over from an earlier run on the same system).
+enum class ModeUpdate { changed, all };
+
+/// Scratch space for mode updates, so that a step loop does not allocate.
+struct ModeScratch {
+  std::vector<double> values;
+  std::vector<int> directions;
+};
+
+/// Sets the system's modes from the signs of its switching functions at (t, u, v): on where
+/// positive, off where negative. Returns whether any mode changed.
+bool modes_from_signs(const SecondOrderSystem& system, double t, const Vector& u, const Vector& v,
+                      ModeUpdate update, ModeScratch& scratch);
+bool modes_from_signs(const SecondOrderSystem& system, double t, const Vector& u, const Vector& v,
+                      ModeUpdate update = ModeUpdate::changed);
 
 }  // namespace monovbi

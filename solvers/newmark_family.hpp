@@ -126,7 +126,7 @@ class FixedStepIntegrator : public Integrator {
 
     SolverCounters counters;
     State state{u0, v0, Vector(system.size())};
-    modes_from_signs(system, output_times.front(), u0, v0);
+    modes_from_signs(system, output_times.front(), u0, v0, ModeUpdate::all, modes_);
     accelerations_from_equations_of_motion(system, output_times.front(), u0, v0, state.a);
     ++counters.residual_evaluations;
     start(system);
@@ -167,16 +167,17 @@ class FixedStepIntegrator : public Integrator {
   /// would switch back and forth within one step).
   static constexpr int kMaxModeRedos = 3;
 
-  /// A step whose modes agree with the signs of the switching functions at its end: the
-  /// residual is evaluated at the step's end, so those are the modes of the step. A step
-  /// that ends in other modes than it began in is taken again from its start.
+  /// A step whose modes agree with the signs of the switching functions at its end: Newmark
+  /// evaluates the residual there (generalized-α at t_{n+1−αf}, between the step's ends, for
+  /// which the end's modes are the implicit choice). A step that ends in other modes than it
+  /// began in is taken again from its start.
   void step_in_consistent_modes(const SecondOrderSystem& system, double t, double dt, double t_next,
                                 State& state, SolverCounters& counters) {
     const bool switching = system.mode_count() > 0;
     if (switching) start_of_step_ = state;
     step(system, t, dt, t_next, state, counters);
     ++counters.steps;
-    for (int redo = 0; switching && redo < kMaxModeRedos && modes_from_signs(system, t_next, state.u, state.v);
+    for (int redo = 0; switching && redo < kMaxModeRedos && modes_from_signs(system, t_next, state.u, state.v, ModeUpdate::changed, modes_);
          ++redo) {
       ++counters.mode_switches;
       state = start_of_step_;
@@ -211,6 +212,7 @@ class FixedStepIntegrator : public Integrator {
 
   double max_dt_;
   State start_of_step_;
+  ModeScratch modes_;
 };
 
 }  // namespace monovbi::newmark

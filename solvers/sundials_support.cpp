@@ -505,8 +505,9 @@ class OutputLoop {
   /// A mode changed at t: the equations change there, so the method restarts from the state
   /// with accelerations from the new equations of motion (continuous for a tyre lifting off).
   void switch_modes_at(double t, const Vector& u, const Vector& v) {
-    stepper_.crossing_directions(directions_);
-    if (state_.system.set_modes(directions_)) ++state_.mode_switches;
+    stepper_.crossing_directions(modes_.directions);
+    if (!state_.system.set_modes(modes_.directions)) return;  // the equations did not change: keep the history
+    ++state_.mode_switches;
     a_.resize(u.size());
     accelerations_from_equations_of_motion(state_.system, state_.segment.evaluation_time(t), u, v, a_);
     stepper_.restart(t, u, v, a_);
@@ -517,6 +518,10 @@ class OutputLoop {
   /// the accelerations are taken from the equations of motion on the far side.
   void restart_at(double stop, const Vector& u, const Vector& v, Vector& a) {
     enter_segment(stop, true);
+    // A switching function may jump across zero at a breakpoint (a slope that changes
+    // between spans enters ġ); root finding sees only crossings inside a step.
+    if (modes_from_signs(state_.system, state_.segment.evaluation_time(stop), u, v, ModeUpdate::changed, modes_))
+      ++state_.mode_switches;
     accelerations_from_equations_of_motion(state_.system, state_.segment.evaluation_time(stop), u,
                                            v, a);
     stepper_.restart(stop, u, v, a);
@@ -529,7 +534,7 @@ class OutputLoop {
   std::size_t next_stop_ = 0;
   double t_end_;
   long max_steps_;
-  std::vector<int> directions_;
+  ModeScratch modes_;
   Vector a_;
 };
 
@@ -556,7 +561,7 @@ SolverCounters integrate_in_segments(const SecondOrderSystem& system, const Vect
   const double t_end = output_times.back();
 
   Vector u = u0, v = v0, a(system.size());
-  modes_from_signs(system, t0, u, v);
+  modes_from_signs(system, t0, u, v, ModeUpdate::all);
   const auto report = [&](double t) {
     accelerations_from_equations_of_motion(system, t, u, v, a);
     clock.pause();

@@ -11,6 +11,7 @@
 
 #include "model/coupled_system.hpp"
 #include "tests/support/sections.hpp"
+#include "tests/support/tangent_check.hpp"
 
 namespace monovbi {
 namespace {
@@ -38,30 +39,8 @@ TEST(CoupledSystem, TangentIsTheDerivativeOfTheResidual) {
   const CoupledSystem system(two_span_bridge(), make_sprung_mass(5750, 1.595e6, 2e4, 27.8));
   const Index n = system.size();
   const Vector u = random_vector(n, 1), v = random_vector(n, 2), a = random_vector(n, 3);
-  for (double t : {0.3, 1.1}) {  // contact on span 1, then on span 2
-    SparseMatrix Ku, Cv, Ma;
-    system.tangent(t, u, v, {0, 0, 1}, Ku);
-    system.tangent(t, u, v, {0, 1, 0}, Cv);
-    system.tangent(t, u, v, {1, 0, 0}, Ma);
-    const Eigen::MatrixXd K = Ku, C = Cv, M = Ma;
-    Vector r_plus(n), r_minus(n);
-    const double h = 1e-4;
-    double worst = 0.0;
-    for (Index j = 0; j < n; ++j) {
-      Vector e = Vector::Zero(n);
-      e[j] = h;
-      system.residual(t, u + e, v, a, r_plus);
-      system.residual(t, u - e, v, a, r_minus);
-      worst = std::max(worst, ((r_plus - r_minus) / (2 * h) - K.col(j)).norm() / (1 + K.col(j).norm()));
-      system.residual(t, u, v + e, a, r_plus);
-      system.residual(t, u, v - e, a, r_minus);
-      worst = std::max(worst, ((r_plus - r_minus) / (2 * h) - C.col(j)).norm() / (1 + C.col(j).norm()));
-      system.residual(t, u, v, a + e, r_plus);
-      system.residual(t, u, v, a - e, r_minus);
-      worst = std::max(worst, ((r_plus - r_minus) / (2 * h) - M.col(j)).norm() / (1 + M.col(j).norm()));
-    }
-    EXPECT_LT(worst, 1e-6) << "t = " << t;
-  }
+  for (double t : {0.3, 1.1})  // contact on span 1, then on span 2
+    EXPECT_LT(testing::tangent_error(system, t, u, v, a), 1e-6) << "t = " << t;
 }
 
 // The epoch changes when, and only when, the contact moves to another element, and the

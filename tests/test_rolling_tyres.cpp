@@ -10,6 +10,7 @@
 #include "model/coupled_system.hpp"
 #include "model/monorail.hpp"
 #include "tests/support/sections.hpp"
+#include "tests/support/tangent_check.hpp"
 
 namespace monovbi {
 namespace {
@@ -105,8 +106,9 @@ TEST(RollingTyres, AligningTorqueTurnsTheTyreTowardItsVelocity) {
   const double alpha = -psi;  // yawed left, moving straight: α = −ψ
   EXPECT_NEAR(difference[bogie_dof(0, kYaw, with)], -4 * K_aligning * alpha, 1e-9 * K_aligning);
   // Nothing else in the vehicle changes; the beam takes −M (a nonzero reaction on its DOF).
-  EXPECT_NEAR(difference.tail(n - with.vehicle_begin()).sum() - difference[bogie_dof(0, kYaw, with)], 0.0,
-              1e-9 * K_aligning);
+  Vector others = difference.tail(n - with.vehicle_begin());
+  others[monorail_bogie_dof(0, 0, kYaw)] = 0.0;
+  EXPECT_LT(others.norm(), 1e-9 * K_aligning);
   EXPECT_GT(difference.head(with.vehicle_begin()).norm(), 1e-3 * K_aligning * psi);
 }
 
@@ -119,24 +121,7 @@ TEST(RollingTyres, TangentIsTheDerivativeOfTheResidual) {
   std::srand(7);
   const Vector u = Vector::Random(n) * 1e-3, v = Vector::Random(n) * 1e-3, a = Vector::Zero(n);
   const double t = 1.7;  // the car's front bogie on span 2, the rear on span 1
-  SparseMatrix Ku, Cv;
-  system.tangent(t, u, v, {0, 0, 1}, Ku);
-  system.tangent(t, u, v, {0, 1, 0}, Cv);
-  const Eigen::MatrixXd K = Ku, C = Cv;
-  Vector r_plus(n), r_minus(n);
-  const double h = 1e-4;
-  double worst = 0.0;
-  for (Index j = 0; j < n; ++j) {
-    Vector e = Vector::Zero(n);
-    e[j] = h;
-    system.residual(t, u + e, v, a, r_plus);
-    system.residual(t, u - e, v, a, r_minus);
-    worst = std::max(worst, ((r_plus - r_minus) / (2 * h) - K.col(j)).norm() / (1 + K.col(j).norm()));
-    system.residual(t, u, v + e, a, r_plus);
-    system.residual(t, u, v - e, a, r_minus);
-    worst = std::max(worst, ((r_plus - r_minus) / (2 * h) - C.col(j)).norm() / (1 + C.col(j).norm()));
-  }
-  EXPECT_LT(worst, 1e-6);
+  EXPECT_LT(testing::tangent_error(system, t, u, v, a), 1e-6);
 }
 
 // A train at rest has no slip model: no lateral tyre forces at v = 0.

@@ -62,13 +62,19 @@ TEST_P(UnilateralBounce, LiftsOffFliesAndLandsAsTheClosedForm) {
   const double dt_out = 1e-4, duration = 0.6;
   std::vector<double> times;
   for (int i = 0; i <= static_cast<int>(std::round(duration / dt_out)); ++i) times.push_back(i * dt_out);
-  Record record;
-  const auto counters = make_integrator(options)->integrate(system, u0, v0, times,
-                                                            [&](double t, const Vector& u, const Vector&, const Vector&) {
-                                                              record.t.push_back(t);
-                                                              record.height.push_back(u[z]);
-                                                              record.lifted.push_back(system.lifted(0));
-                                                            });
+  const auto run = [&](Record& record) {
+    return make_integrator(options)->integrate(system, u0, v0, times,
+                                               [&](double t, const Vector& u, const Vector&, const Vector&) {
+                                                 record.t.push_back(t);
+                                                 record.height.push_back(u[z]);
+                                                 record.lifted.push_back(system.lifted(0));
+                                               });
+  };
+  Record record, again;
+  const auto counters = run(record);
+  // A second run on the same system starts afresh, whatever modes the first left.
+  run(again);
+  EXPECT_EQ(again.height, record.height) << options.name;
   const Bounce b;
   // Switch times from the recorded modes, to within one output interval.
   std::vector<double> switches;
