@@ -324,8 +324,15 @@ AxisInterpolation Bridge::interpolate(double s, const SectionPoint& point) const
   // set of unknowns (the tangent's pattern) depends only on the element.
   const std::array<bool, 6> used{false, dy != 0.0, dz != 0.0, twist != 0.0, dz != 0.0, dy != 0.0};
 
-  const Matrix12 T = element_rotation(element.to_local);
-  const Eigen::Matrix<double, 12, 1> node_value = T.transpose() * value, node_slope = T.transpose() * slope;
+  // Into the nodes' frames through Tᵀ, T block diagonal (one rotation per node for its
+  // translations and its rotations): four 3×3 products, not a 12×12 one (this function is a
+  // quarter of a staggered run's time).
+  Eigen::Matrix<double, 12, 1> node_value, node_slope;
+  for (int b = 0; b < 4; ++b) {
+    const Eigen::Matrix3d& to_local = element.to_local[b / 2];
+    node_value.segment<3>(3 * b).noalias() = to_local.transpose() * value.segment<3>(3 * b);
+    node_slope.segment<3>(3 * b).noalias() = to_local.transpose() * slope.segment<3>(3 * b);
+  }
   const std::array<int, 2> node{element.first_node, element.second_node};
   auto add = [&row](Index unknown, double v, double sl) {
     for (int k = 0; k < row.count; ++k)
@@ -338,7 +345,8 @@ AxisInterpolation Bridge::interpolate(double s, const SectionPoint& point) const
   };
   for (int j = 0; j < 12; ++j) {
     bool takes_part = false;
-    for (int i = 3 * (j / 3); i < 3 * (j / 3) + 3; ++i) takes_part |= used[i % 6] && T(i, j) != 0.0;
+    const Eigen::Matrix3d& to_local = element.to_local[j / 6];  // T's block holding column j
+    for (int i = 3 * (j / 3); i < 3 * (j / 3) + 3; ++i) takes_part |= used[i % 6] && to_local(i % 3, j % 3) != 0.0;
     if (!takes_part) continue;
     // Through u_full = T u: a free DOF is itself, a tied one its master's combination, a
     // fixed one nothing.
