@@ -278,7 +278,7 @@ def main():
     files = [csv_path] + plot(args, rows, floor, results)
     after = machine_note_text(before, wp.machine_note(), time.time() - started)
     print(markdown(args, rows, floor, reference.peaks(), after))
-    print("Files: " + ", ".join(str(p.relative_to(ROOT)) for p in files))
+    print("Files: " + ", ".join(str(p.relative_to(ROOT) if p.is_relative_to(ROOT) else p) for p in files))
 
 
 def machine_note_text(before, after, elapsed):
