@@ -92,37 +92,11 @@ def run(args, s, work, reuse=False):
     return summary, failure, out
 
 
-class Reference:
-    def __init__(self, history, args):
-        self.t = history["t"]
-        self.args = args
-        end = self.t[-1] - args.lp_edge_periods / args.cutoff
-        on, after = self.t <= T_EXIT + 1e-9, self.t > T_EXIT + 1e-9
-        self.masks = {"raw": {"on": on, "after": after}, "lp": {"on": on, "after": after & (self.t <= end)}}
-        self.signals = self.prepare(history)
-
-    def prepare(self, history):
-        if len(history["t"]) != len(self.t) or np.max(np.abs(history["t"] - self.t)) > 1e-9:
-            raise RuntimeError("output grids differ")
-        raw = np.column_stack([history[q] for q, _ in QUANTITIES])
-        return {"raw": raw, "lp": wp.lowpass(raw, self.args)}
-
-    def errors(self, history):
-        x_all = self.prepare(history)
-        result = {}
-        for f in FILTERS:
-            for w, mask in self.masks[f].items():
-                x, r = x_all[f][mask], self.signals[f][mask]
-                px, pr = np.max(np.abs(x), axis=0), np.max(np.abs(r), axis=0)
-                nrms = np.sqrt(np.sum((x - r) ** 2, axis=0) / np.sum(r ** 2, axis=0))
-                for i, (q, _) in enumerate(QUANTITIES):
-                    result[f"{q}_peak_{w}_{f}"] = abs(px[i] - pr[i]) / pr[i]
-                    result[f"{q}_nrms_{w}_{f}"] = nrms[i]
-        return result
-
-    def peaks(self):
-        return {f"{q}_{w}_{f}": float(np.max(np.abs(self.signals[f][m][:, i])))
-                for f in FILTERS for w, m in self.masks[f].items() for i, (q, _) in enumerate(QUANTITIES)}
+def make_reference(history, args):
+    """work_precision.Reference on this study's quantities and exit time: the same windows,
+    filter and error definitions as the sprung-mass study."""
+    wp.QUANTITIES = QUANTITIES
+    return wp.Reference(history, args, T_EXIT)
 
 
 def metric_names():
@@ -230,7 +204,7 @@ def main():
                              failure="", repeats=1, wall_median_s=summary["solver"]["wall_s"],
                              **{c: summary["solver"][c] for c in wp.COUNTERS}))
         wp.log(f"    wall {summary['solver']['wall_s']:.1f} s")
-    reference = Reference(refs["reference"], args)
+    reference = make_reference(refs["reference"], args)
     floor = reference.errors(refs["check"])
     for r in ref_rows:
         r.update(reference.errors(refs[r["role"]]))
