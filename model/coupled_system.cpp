@@ -114,16 +114,38 @@ CoupledSystem::RollingRows CoupledSystem::rolling_rows(std::size_t j, double t) 
   return {bridge_->interpolate(s, rolling_patches_[j]), bridge_->interpolate(s, SectionPoint{0.0, 0.0, 1.0, 0.0})};
 }
 
-double CoupledSystem::slip_angle(std::size_t j, double t, const RollingRows& rows, const Vector& u,
-                                 const Vector& v) const {
+const CoupledSystem::Kinematics& CoupledSystem::kinematics(double t) const {
+  Kinematics& now = kinematics_;
+  if (t == now.t) return now;
+  const std::size_t contacts = vehicle_.contacts.size(), tyres = vehicle_.rolling_tyres.size();
+  now.rows.resize(contacts);
+  now.offsets.resize(contacts);
+  for (std::size_t k = 0; k < contacts; ++k) {
+    now.rows[k] = contact_row(k, t);
+    now.offsets[k] = geometric_offset(k, t);
+  }
+  now.rolling.resize(tyres);
+  now.frame_turn.resize(tyres);
+  for (std::size_t j = 0; j < tyres; ++j) {
+    now.rolling[j] = rolling_rows(j, t);
+    // The frame turns with the track at the body's station: a patch a lever ahead moves by −vκ·lever.
+    const ContactPoint& contact = vehicle_.contacts[vehicle_.rolling_tyres[j].contact];
+    now.frame_turn[j] = track_geometry(station(vehicle_.rolling_tyres[j].contact, t) - contact.lever).curvature *
+                        contact.lever;
+  }
+  now.bodies.clear();
+  for (const CurvingBody& body : vehicle_.curving_bodies)
+    now.bodies.push_back(track_geometry(vehicle_.speed * t - body.offset));
+  now.t = t;
+  return now;
+}
+
+double CoupledSystem::slip_angle(std::size_t j, const Kinematics& now, const Vector& u, const Vector& v) const {
   const RollingTyre& tyre = vehicle_.rolling_tyres[j];
-  const ContactPoint& contact = vehicle_.contacts[tyre.contact];
   const Index v0 = vehicle_begin();
-  double patch_rate = -rows.patch.apply(v);  // relative to the surface's material, not its shape
+  double patch_rate = -now.rolling[j].patch.apply(v);  // relative to the surface's material, not its shape
   for (auto [i, w] : tyre.lateral_weights) patch_rate += w * v[v0 + i];
-  // The frame turns with the track at the body's station: a patch a lever ahead moves by −vκ·lever.
-  const double curvature = track_geometry(station(tyre.contact, t) - contact.lever).curvature;
-  return patch_rate / vehicle_.speed - u[v0 + tyre.heading] - curvature * contact.lever;
+  return patch_rate / vehicle_.speed - u[v0 + tyre.heading] - now.frame_turn[j];
 }
 
 template <class Visit>
@@ -191,8 +213,10 @@ std::pair<double, double> CoupledSystem::geometric_offset(std::size_t k, double 
 
 void CoupledSystem::add_curve_loads(double t, Vector& f, Index first, double scale) const {
   const double v2 = vehicle_.speed * vehicle_.speed;
-  for (const CurvingBody& body : vehicle_.curving_bodies) {
-    const TrackGeometry g = track_geometry(vehicle_.speed * t - body.offset);
+  const Kinematics& now = kinematics(t);
+  for (std::size_t b = 0; b < vehicle_.curving_bodies.size(); ++b) {
+    const CurvingBody& body = vehicle_.curving_bodies[b];
+    const TrackGeometry& g = now.bodies[b];
     const double M = body.mass, c = std::cos(g.cant), s = std::sin(g.cant);
     const double roll_acceleration = v2 * g.cant_curvature;  // θ̈₀ at constant speed
     const Index i = first + body.first_unknown;
@@ -203,16 +227,16 @@ void CoupledSystem::add_curve_loads(double t, Vector& f, Index first, double sca
   }
 }
 
-double CoupledSystem::dynamic_force(std::size_t k, double t, const AxisInterpolation& row, const Vector& u,
-                                    const Vector& v) const {
+double CoupledSystem::dynamic_force(std::size_t k, const Kinematics& now, const Vector& u, const Vector& v) const {
   if (lifted(k)) return -vehicle_.contacts[k].preload;  // it carries nothing: F = 0
-  return spring_force(k, t, row, u, v);
+  return spring_force(k, now, u, v);
 }
 
 void CoupledSystem::switching_functions(double t, const Vector& u, const Vector& v, std::span<double> g) const {
+  const Kinematics& now = kinematics(t);
   for (std::size_t m = 0; m < unilateral_.size(); ++m) {
     const std::size_t k = unilateral_[m];
-    g[m] = vehicle_.contacts[k].preload + spring_force(k, t, contact_row(k, t), u, v);
+    g[m] = vehicle_.contacts[k].preload + spring_force(k, now, u, v);
   }
 }
 
@@ -226,11 +250,11 @@ bool CoupledSystem::set_modes(std::span<const int> direction) const {
   return changed;
 }
 
-double CoupledSystem::spring_force(std::size_t k, double t, const AxisInterpolation& row, const Vector& u,
-                                   const Vector& v) const {
+double CoupledSystem::spring_force(std::size_t k, const Kinematics& now, const Vector& u, const Vector& v) const {
   const ContactPoint& contact = vehicle_.contacts[k];
   if (!is_stiff(k)) return 0.0;
-  const auto [offset, offset_rate] = geometric_offset(k, t);
+  const AxisInterpolation& row = now.rows[k];
+  const auto [offset, offset_rate] = now.offsets[k];
   double g = row.apply(u) + offset;
   double g_dot = row.apply(v) + vehicle_.speed * row.apply_slope(u) + offset_rate;  // convective term
   const Index v0 = vehicle_begin();
@@ -247,9 +271,10 @@ void CoupledSystem::residual(double t, const Vector& u, const Vector& v, const V
   r.noalias() += damping_ * v;
   r.noalias() += stiffness_ * u;
   const Index v0 = vehicle_begin();
+  const Kinematics& now = kinematics(t);
   for (std::size_t k = 0; k < vehicle_.contacts.size(); ++k) {
-    const AxisInterpolation row = contact_row(k, t);
-    const double dynamic = dynamic_force(k, t, row, u, v);
+    const AxisInterpolation& row = now.rows[k];
+    const double dynamic = dynamic_force(k, now, u, v);
     const double total = vehicle_.contacts[k].preload + dynamic;
     for (int j = 0; j < row.count; ++j) r[row.unknown[j]] += row.value[j] * total;
     // The vehicle's weight balances the preload, so only the dynamic part moves it.
@@ -257,9 +282,8 @@ void CoupledSystem::residual(double t, const Vector& u, const Vector& v, const V
   }
   for (std::size_t j = 0; j < vehicle_.rolling_tyres.size(); ++j) {
     if (!grips(j)) continue;  // at rest, or lifted off: no load, no grip
-    const RollingRows rows = rolling_rows(j, t);
-    const double alpha = slip_angle(j, t, rows, u, v);
-    for_each_slip_reaction(j, rows, [&](Index i, double R) { r[i] += R * alpha; });
+    const double alpha = slip_angle(j, now, u, v);
+    for_each_slip_reaction(j, now.rolling[j], [&](Index i, double R) { r[i] += R * alpha; });
   }
   add_curve_loads(t, r, v0, -1.0);  // r = … − f: in place, no allocation in the residual
 }
@@ -268,12 +292,13 @@ void CoupledSystem::tangent(double t, const Vector&, const Vector&, TangentCoeff
                             SparseMatrix& G) const {
   // The system is linear in (u, v) for a given t: the tangent is independent of the state.
   const Index v0 = vehicle_begin();
+  const Kinematics& now = kinematics(t);
   std::vector<Triplet> triplets;
   std::vector<std::pair<Index, std::pair<double, double>>> support;  // unknown → (L, L')
   for (std::size_t k = 0; k < vehicle_.contacts.size(); ++k) {
     if (!is_active(k)) continue;
     const ContactPoint& contact = vehicle_.contacts[k];
-    const AxisInterpolation row = contact_row(k, t);
+    const AxisInterpolation& row = now.rows[k];
     support.clear();
     for (int j = 0; j < row.count; ++j) support.push_back({row.unknown[j], {row.value[j], row.slope[j]}});
     for (auto [i, w] : contact.vehicle_weights) support.push_back({v0 + i, {-w, 0.0}});
@@ -287,7 +312,7 @@ void CoupledSystem::tangent(double t, const Vector&, const Vector&, TangentCoeff
   }
   for (std::size_t j = 0; j < vehicle_.rolling_tyres.size(); ++j) {
     if (!grips(j)) continue;
-    const RollingRows rows = rolling_rows(j, t);
+    const RollingRows& rows = now.rolling[j];
     const Index heading = v0 + vehicle_.rolling_tyres[j].heading;
     for_each_slip_reaction(j, rows, [&](Index i, double R) {
       for_each_slip_rate(j, rows, [&](Index k, double rate) { triplets.emplace_back(i, k, c.damping * R * rate); });
@@ -303,9 +328,10 @@ void CoupledSystem::tangent(double t, const Vector&, const Vector&, TangentCoeff
 std::uint64_t CoupledSystem::pattern_epoch(double t) const {
   // FNV-1a over the elements under the stiff contacts: the pattern is a function of them.
   std::uint64_t hash = 1469598103934665603ull;
+  const Kinematics& now = kinematics(t);
   for (std::size_t k = 0; k < vehicle_.contacts.size(); ++k) {
     if (!is_stiff(k)) continue;  // a lifted contact leaves the pattern: element "−1"
-    const auto element = static_cast<std::uint64_t>(lifted(k) ? 0 : contact_row(k, t).element + 1);
+    const auto element = static_cast<std::uint64_t>(lifted(k) ? 0 : now.rows[k].element + 1);
     hash = (hash ^ element) * 1099511628211ull;
   }
   return hash;
@@ -348,12 +374,13 @@ void CoupledSystem::subsystem_tangent(std::size_t s, TangentCoefficients c, Spar
 
 void CoupledSystem::interaction_forces(double t, const Vector& u, const Vector& v, Vector& F) const {
   const std::size_t contacts = vehicle_.contacts.size();
+  const Kinematics& now = kinematics(t);
   F.resize(static_cast<Index>(contacts + vehicle_.rolling_tyres.size()));
   for (std::size_t k = 0; k < contacts; ++k)
-    F[static_cast<Index>(k)] = vehicle_.contacts[k].preload + dynamic_force(k, t, contact_row(k, t), u, v);
+    F[static_cast<Index>(k)] = vehicle_.contacts[k].preload + dynamic_force(k, now, u, v);
   for (std::size_t j = 0; j < vehicle_.rolling_tyres.size(); ++j)
     F[static_cast<Index>(contacts + j)] =
-        grips(j) ? vehicle_.rolling_tyres[j].cornering_stiffness * slip_angle(j, t, rolling_rows(j, t), u, v) : 0.0;
+        grips(j) ? vehicle_.rolling_tyres[j].cornering_stiffness * slip_angle(j, now, u, v) : 0.0;
 }
 
 std::vector<std::string> CoupledSystem::interaction_force_names() const {

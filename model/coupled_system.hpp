@@ -3,6 +3,7 @@
 // SecondOrderSystem with unknowns [bridge | vehicles].
 
 #include <array>
+#include <limits>
 #include <memory>
 #include <vector>
 
@@ -75,9 +76,6 @@ class CoupledSystem final : public SecondOrderSystem {
   /// (m/s): a curve's chord offset −κa²/2, the cant's turn θ₀'a over the lever a, and the
   /// track irregularity of the contact's surface along its direction.
   [[nodiscard]] std::pair<double, double> geometric_offset(std::size_t k, double t) const;
-  /// F − preload = k·g + c·ġ, the contact force beyond its static share, N.
-  [[nodiscard]] double dynamic_force(std::size_t k, double t, const AxisInterpolation& row, const Vector& u,
-                                     const Vector& v) const;
   /// A rolling tyre's rows at time t: the running surface's lateral displacement at its
   /// patch, and the girder axis' lateral displacement there (whose slope is the rotation
   /// about the surface normal that the aligning torque works on).
@@ -85,9 +83,25 @@ class CoupledSystem final : public SecondOrderSystem {
     AxisInterpolation patch, axis;
   };
   [[nodiscard]] RollingRows rolling_rows(std::size_t j, double t) const;
+  /// Everything the contacts read at time t that does not depend on the state (the system
+  /// is linear in (u, v) at a given t). The solvers evaluate the equations several times at
+  /// one t — Newton iterations, coupling passes, the tangent, the output — and the rows'
+  /// element search, shape functions and rotations, the alignment and the irregularity were
+  /// most of a residual's cost, so they are computed once per t.
+  struct Kinematics {
+    double t = std::numeric_limits<double>::quiet_NaN();  // NaN: nothing computed yet
+    std::vector<AxisInterpolation> rows;             // per contact: contact_row
+    std::vector<std::pair<double, double>> offsets;  // per contact: geometric_offset
+    std::vector<RollingRows> rolling;                // per rolling tyre: rolling_rows
+    std::vector<double> frame_turn;                  // per rolling tyre: κ·lever at its body, rad
+    std::vector<TrackGeometry> bodies;               // per curving body, at its station
+  };
+  /// The kinematics at time t, recomputed only when t differs from the last call's.
+  [[nodiscard]] const Kinematics& kinematics(double t) const;
+  /// F − preload = k·g + c·ġ, the contact force beyond its static share, N.
+  [[nodiscard]] double dynamic_force(std::size_t k, const Kinematics& now, const Vector& u, const Vector& v) const;
   /// α of rolling tyre j (rad), docs/theory.md §4.3.
-  [[nodiscard]] double slip_angle(std::size_t j, double t, const RollingRows& rows, const Vector& u,
-                                  const Vector& v) const;
+  [[nodiscard]] double slip_angle(std::size_t j, const Kinematics& now, const Vector& u, const Vector& v) const;
   /// Whether the rolling tyres' forces are in the model: the train rolls (v > 0).
   [[nodiscard]] bool rolling() const { return vehicle_.speed > 0.0 && !vehicle_.rolling_tyres.empty(); }
   /// Whether rolling tyre j grips now: the train rolls and the tyre is not lifted off.
@@ -101,8 +115,7 @@ class CoupledSystem final : public SecondOrderSystem {
   /// A contact whose force is in the equations now: stiff and not lifted off.
   [[nodiscard]] bool is_active(std::size_t k) const { return is_stiff(k) && !lifted(k); }
   /// k·g + c·ġ whether the contact touches or not: its force would be P plus this.
-  [[nodiscard]] double spring_force(std::size_t k, double t, const AxisInterpolation& row, const Vector& u,
-                                    const Vector& v) const;
+  [[nodiscard]] double spring_force(std::size_t k, const Kinematics& now, const Vector& u, const Vector& v) const;
   [[nodiscard]] bool is_stiff(std::size_t k) const {
     return vehicle_.contacts[k].stiffness != 0.0 || vehicle_.contacts[k].damping != 0.0;
   }
@@ -118,9 +131,11 @@ class CoupledSystem final : public SecondOrderSystem {
   SparseMatrix vehicle_contact_stiffness_, vehicle_contact_damping_;  // Σ k·BᵀB, Σ c·BᵀB
   std::vector<Subsystem> subsystems_;
   std::vector<std::size_t> unilateral_;  // the contacts that can lift off, one mode each
-  // Per contact; the system's only mutable state (its modes): a CoupledSystem is not to be
-  // shared by two runs at once (each sweep case builds its own).
+  // The system's mutable state: its modes (per contact) and the last time's kinematics (a
+  // cache). A CoupledSystem is not to be shared by two runs or threads at once (each sweep
+  // case builds its own).
   mutable std::vector<char> lifted_;
+  mutable Kinematics kinematics_;
 };
 
 }  // namespace monovbi

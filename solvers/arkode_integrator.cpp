@@ -114,6 +114,7 @@ class ArkodeStepper final : public SundialsStepper {
         tolerances_(absolute_tolerances(state, options)) {
     check(ARKStepSetErrHandlerFn(memory(), MessageLog::handler, log()), "ARKStepSetErrHandlerFn");
     check(ARKStepSetUserData(memory(), &state), "ARKStepSetUserData");
+    use_lagrange_interpolant();
     check(ARKStepSetTables(memory(), table->q, table->p, table, nullptr), "ARKStepSetTables");
     check(ARKStepSVtolerances(memory(), options.rtol, tolerances_.get()), "ARKStepSVtolerances");
     attach_linear_solver();
@@ -159,6 +160,17 @@ class ArkodeStepper final : public SundialsStepper {
     check_linear(ARKStepSetLinearSolver(memory(), newton.solver(), newton.matrix()),
                  "ARKStepSetLinearSolver");
     check_linear(ARKStepSetJacFn(memory(), arkode_jacobian), "ARKStepSetJacFn");
+  }
+
+  /// The output between steps comes from ARKStep's dense output, and the accelerations from the
+  /// equations of motion at that state, a = −M⁻¹ r(t, u, v, 0): an interpolation error δu in a
+  /// stiff component comes back multiplied by K/M. The default Hermite interpolant is built from
+  /// f at the step ends, which carries the stiff components' errors; on jiaoxin.toml at rtol 1e-3
+  /// it put a 1.4 m/s² bump (a 6 ms hump inside one step, with δu ~ 1e-8 m) on a 0.4 m/s² mid-span
+  /// VVA. The Lagrange interpolant through the last solution values, which SUNDIALS recommends
+  /// for stiff problems, leaves 1 % (the steps are the same).
+  void use_lagrange_interpolant() {
+    check(ARKStepSetInterpolantType(memory(), ARK_INTERP_LAGRANGE), "ARKStepSetInterpolantType");
   }
 
   /// ARKStep accepts a stage when min(1, rate)·‖update‖ < 0.1, where the rate estimate lives

@@ -124,6 +124,44 @@ TEST(RollingTyres, TangentIsTheDerivativeOfTheResidual) {
   EXPECT_LT(testing::tangent_error(system, t, u, v, a), 1e-6);
 }
 
+// The state-free part of the equations is computed once per time and reused (a cache keyed
+// on t): evaluations interleaved over several times, the tangent and the switching functions
+// among them, give bit for bit what a fresh system gives at each time, on a curved, canted,
+// irregular, flexible track.
+TEST(RollingTyres, EvaluationsAtInterleavedTimesMatchAFreshSystem) {
+  const auto arc = std::make_shared<const Alignment>(Alignment::circular_arc(40.0, 150.0, CurveDirection::right, 0.12));
+  SamplingSpec sampling;
+  sampling.components = 200;
+  sampling.x_start = -30.0, sampling.x_end = 70.0;
+  const auto rough = std::make_shared<const TrackIrregularity>(TrackIrregularity::sample(
+      spectrum_by_name("fra-6", ProfileKind::vertical), spectrum_by_name("fra-6", ProfileKind::lateral), 3, sampling));
+  const auto make = [&] {
+    return CoupledSystem(bridge_on(arc), make_monorail_train({chongqing_jiaoxin_car(true)}, kSpeed), false, rough);
+  };
+  const CoupledSystem reused = make();
+  const Index n = reused.size();
+  std::srand(11);
+  const Vector u = Vector::Random(n) * 1e-3, v = Vector::Random(n) * 1e-3, a = Vector::Random(n);
+  auto residual = [&](const CoupledSystem& system, double t) {
+    Vector r(n);
+    system.residual(t, u, v, a, r);
+    return r;
+  };
+  auto forces = [&](const CoupledSystem& system, double t) {
+    Vector F;
+    system.interaction_forces(t, u, v, F);
+    return F;
+  };
+  SparseMatrix G;
+  for (double t : {1.7, 1.7, 0.4, 1.7, 2.9, 0.4}) {
+    EXPECT_EQ(residual(reused, t), residual(make(), t)) << "t = " << t;
+    reused.tangent(t + 0.5, u, v, {.mass = 1.0, .damping = 2.0, .stiffness = 3.0}, G);  // another time in between
+    EXPECT_EQ(forces(reused, t), forces(make(), t)) << "t = " << t;
+    EXPECT_EQ(reused.pattern_epoch(t), make().pattern_epoch(t)) << "t = " << t;
+  }
+  EXPECT_LT(testing::tangent_error(reused, 1.7, u, v, a), 1e-6);  // after all that, still the derivative
+}
+
 // A train at rest has no slip model: no lateral tyre forces at v = 0.
 TEST(RollingTyres, AbsentAtRest) {
   const CoupledSystem system(bridge_on(straight()), make_monorail_train({chongqing_jiaoxin_car(true)}, 0.0));
