@@ -15,6 +15,7 @@
 #include <benchmark/benchmark.h>
 
 #include <array>
+#include <cstdint>
 #include <map>
 #include <memory>
 #include <string>
@@ -104,18 +105,29 @@ void Cases(benchmark::internal::Benchmark* b) {
   b->Repetitions(5)->ReportAggregatesOnly(true)->Unit(benchmark::kMicrosecond);
 }
 
-void BM_Residual(benchmark::State& state) {
+/// The contacts' state-free kinematics are computed once per time (CoupledSystem::kinematics):
+/// the "same time" cases measure a Newton iteration's or a coupling pass's evaluation, the
+/// "new time" ones (two times 1 µs apart, alternating) a new stage's or step's.
+double evaluation_time(bool new_time, std::int64_t iteration) {
+  return new_time && iteration % 2 == 1 ? kTime + 1e-6 : kTime;
+}
+
+void residual_case(benchmark::State& state, bool new_time) {
   const CoupledSystem& system = simulation(static_cast<int>(state.range(0)), static_cast<int>(state.range(1))).system();
   const State x(system.size());
   Vector r(system.size());
+  std::int64_t iteration = 0;
   for (auto _ : state) {
-    system.residual(kTime, x.u, x.v, x.a, r);
+    system.residual(evaluation_time(new_time, iteration++), x.u, x.v, x.a, r);
     benchmark::DoNotOptimize(r.data());
   }
   describe(state, system);
   per_tyre(state, system.vehicle().contacts.size());
 }
+void BM_Residual(benchmark::State& state) { residual_case(state, false); }
+void BM_ResidualNewTime(benchmark::State& state) { residual_case(state, true); }
 BENCHMARK(BM_Residual)->Apply(Cases);
+BENCHMARK(BM_ResidualNewTime)->Apply(Cases);
 
 void BM_Tangent(benchmark::State& state) {
   const CoupledSystem& system = simulation(static_cast<int>(state.range(0)), static_cast<int>(state.range(1))).system();
@@ -130,19 +142,23 @@ void BM_Tangent(benchmark::State& state) {
 }
 BENCHMARK(BM_Tangent)->Apply(Cases);
 
-void BM_InteractionForces(benchmark::State& state) {
+void interaction_forces_case(benchmark::State& state, bool new_time) {
   const CoupledSystem& system = simulation(static_cast<int>(state.range(0)), static_cast<int>(state.range(1))).system();
   const State x(system.size());
   Vector F;
+  std::int64_t iteration = 0;
   for (auto _ : state) {
-    system.interaction_forces(kTime, x.u, x.v, F);
+    system.interaction_forces(evaluation_time(new_time, iteration++), x.u, x.v, F);
     benchmark::DoNotOptimize(F.data());
   }
   describe(state, system);
   per_tyre(state, system.vehicle().contacts.size());
   state.counters["forces"] = static_cast<double>(F.size());  // radial, then rolling tyres' lateral
 }
+void BM_InteractionForces(benchmark::State& state) { interaction_forces_case(state, false); }
+void BM_InteractionForcesNewTime(benchmark::State& state) { interaction_forces_case(state, true); }
 BENCHMARK(BM_InteractionForces)->Apply(Cases);
+BENCHMARK(BM_InteractionForcesNewTime)->Apply(Cases);
 
 void BM_SwitchingFunctions(benchmark::State& state) {
   const CoupledSystem& system =

@@ -3,11 +3,12 @@
 part): scenarios/jiaoxin.toml — 4-car monorail train, 50 km/h, irregularity-2 at seed 1,
 three 20 m spans on piers, R = 150 m.
 
-    /usr/bin/python3 benchmarks/work_precision_train.py            # the reported run (~40 min, 2 cores)
+    /usr/bin/python3 benchmarks/work_precision_train.py --repeats 5 --expensive 20 --expensive-jobs 2
+                                                                   # the reported run (docs/benchmarks.md)
     /usr/bin/python3 benchmarks/work_precision_train.py --quick    # smoke run (~5 min), results elsewhere
 
-Drives `monovbi run` for every setting (fixed Δt for the Newmark family, rtol for IDA and
-ARKODE), output 1000 Hz, output.duration 9.9 s: the train is on the bridge until
+Drives `monovbi run` for every setting (fixed Δt = 1 … 0.01 ms for the Newmark family, rtol
+1e-2 … 1e-7 for IDA and two ARKODE tables), output 1000 Hz, output.duration 9.9 s: the train is on the bridge until
 t_exit = 8.41 s (its last tyre leaves), then the bridge vibrates freely for 1.5 s.
 
 Quantities: mid-span (span 2) vertical and lateral accelerations of the girder axis
@@ -20,18 +21,24 @@ second method family, ARKODE's ARK436L2SA DIRK at the same rtol; their differenc
 floor drawn in every plot.
 
 Work: solve-phase wall time (summary.json solver.wall_s), median of --repeats runs
-interleaved over the settings; settings whose first run took longer than --expensive s are
-timed once (the runs are deterministic; their counters are the same every repeat). Writes
+interleaved over the settings, one at a time; the repeats of settings whose first run took
+longer than --expensive s run after all the others, --expensive-jobs at a time (one per
+core). The runs are deterministic (their counters are the same every repeat); the walls so
+far are kept in WORK/timings.json, which --resume takes up. Writes
 benchmarks/results/work_precision_train.csv and work_precision_train_<filter>.png and prints
 a Markdown summary. See benchmarks/README.md and docs/benchmarks.md.
 """
 import argparse
+import concurrent.futures
 import csv
 import datetime
+import json
 import math
 import os
+import shutil
 import statistics
 import sys
+import threading
 import time
 from pathlib import Path
 
@@ -45,7 +52,7 @@ QUANTITIES = [("span2.mid.az", "mid-span VVA"), ("span2.mid.ay", "mid-span LVA")
               ("car2.az", "car-body VVA"), ("car2.ay", "car-body LVA")]
 WINDOWS = ["on", "after"]
 FILTERS = ["raw", "lp"]
-DT_FULL = [1e-3, 5e-4, 2.5e-4, 1e-4, 5e-5]
+DT_FULL = [1e-3, 5e-4, 2.5e-4, 1e-4, 5e-5, 1e-5]
 DT_QUICK = [1e-3, 2.5e-4]
 RTOL_FULL = [1e-2, 1e-3, 1e-4, 1e-5, 1e-6, 1e-7]
 RTOL_QUICK = [1e-2, 1e-4]
@@ -64,10 +71,19 @@ def settings(args):
     for name in ("newmark", "generalized-alpha"):
         for dt in dts:
             out.append(dict(method=name, sweep="dt", value=dt, sets=[f"solver.name={name}", f"solver.dt={dt:g}"]))
-    for name in ("ida", "arkode"):
+    for rtol in rtols:
+        out.append(dict(method="ida", sweep="rtol", value=rtol, sets=["solver.name=ida"] + tolerances(rtol, args)))
+    # ARKODE's default 6-stage order-4 table, and the 4-stage order-3 one from the same family:
+    # fewer stages per step pay where the contact kinks cap the step anyway.
+    for table in ("ARK436L2SA_DIRK_6_3_4", "ARK324L2SA_DIRK_4_2_3"):
         for rtol in rtols:
-            out.append(dict(method=name, sweep="rtol", value=rtol, sets=[f"solver.name={name}"] + tolerances(rtol, args)))
+            out.append(dict(method=f"arkode {table.split('_')[0]}", sweep="rtol", value=rtol,
+                            sets=["solver.name=arkode", f'solver.table="ARKODE_{table}"'] + tolerances(rtol, args)))
     return out
+
+
+def is_adaptive(method):
+    return method.startswith("ida") or method.startswith("arkode")
 
 
 def tolerances(rtol, args):
@@ -77,12 +93,21 @@ def tolerances(rtol, args):
             f"solver.atol_velocity={max(args.atol_velocity_scale * rtol, 1e-10):.6g}"]
 
 
-def run(args, s, work, reuse=False):
+def slug(s):
+    return wp.slug(dict(method=s["method"], sweep=s["sweep"], value=s["value"]))
+
+
+def wanted_text(args, s):
+    return "\n".join([args.binary, str(args.rate), str(args.duration)] + s["sets"])
+
+
+def run(args, s, work, reuse=False, suffix=""):
     """One monovbi run; reuse: take an earlier run's output with the same settings (the
-    references, which are not timed)."""
-    out = work / wp.slug(dict(method=s["method"], sweep=s["sweep"], value=s["value"]))
+    references, which are not timed); suffix: a separate output folder (a repeat that runs
+    beside another)."""
+    out = work / (slug(s) + suffix)
     record = out / "settings.txt"
-    wanted = "\n".join([args.binary, str(args.rate), str(args.duration)] + s["sets"])
+    wanted = wanted_text(args, s)
     if reuse and record.exists() and record.read_text() == wanted and (out / "summary.json").exists():
         import json
         return json.loads((out / "summary.json").read_text()), None, out
@@ -165,9 +190,14 @@ def main():
     parser.add_argument("--scenario", default=str(ROOT / "scenarios" / "jiaoxin.toml"))
     parser.add_argument("--results", default=None)
     parser.add_argument("--work", default=None)
-    parser.add_argument("--repeats", type=int, default=3, help="timed runs per cheap setting (median)")
+    parser.add_argument("--repeats", type=int, default=None, help="timed runs per setting (median; default 3, --quick 1)")
     parser.add_argument("--expensive", type=float, default=40.0,
-                        help="s: a setting whose first run took longer is timed once")
+                        help="s: the repeats of a setting whose first run took longer run after the others, "
+                             "--expensive-jobs at a time")
+    parser.add_argument("--expensive-jobs", type=int, default=1,
+                        help="concurrent repeats of the expensive settings (one per core; see docs/benchmarks.md)")
+    parser.add_argument("--resume", action="store_true",
+                        help="take up the timings in WORK/timings.json (settings with the same command)")
     parser.add_argument("--rate", type=float, default=1000.0, help="output.rate, Hz")
     parser.add_argument("--duration", type=float, default=9.9, help="output.duration, s")
     parser.add_argument("--cutoff", type=float, default=30.0, help="low-pass cut-off, Hz")
@@ -183,7 +213,9 @@ def main():
     parser.add_argument("--quick", action="store_true")
     args = parser.parse_args()
     if args.quick:
-        args.repeats, args.ref_rtol = 1, 1e-7
+        args.ref_rtol = 1e-7
+    if args.repeats is None:
+        args.repeats = 1 if args.quick else 3
     results = Path(args.results) if args.results else (
         ROOT / "out" / "work_precision_train-quick" / "results" if args.quick else ROOT / "benchmarks" / "results")
     work = Path(args.work) if args.work else ROOT / "out" / ("work_precision_train-quick" if args.quick else "work_precision_train")
@@ -210,25 +242,53 @@ def main():
         r.update(reference.errors(refs[r["role"]]))
 
     plan = settings(args)
-    walls = {i: [] for i in range(len(plan))}
+    journal = Journal(work / "timings.json", args.resume)
+    walls = {i: journal.walls(slug(s), wanted_text(args, s)) for i, s in enumerate(plan)}
     first, errors, failures = {}, {}, {}
+
+    def record(i, s, summary, failure, out, rep):
+        if failure:
+            failures[i] = failure
+            wp.log(f"{s['method']} {s['sweep']}={s['value']:g}: FAILED: {failure}")
+            return
+        journal.add(slug(s), wanted_text(args, s), summary["solver"]["wall_s"])
+        walls[i].append(summary["solver"]["wall_s"])
+        if out.name != slug(s):
+            shutil.rmtree(out)  # a repeat's output: only its time is kept
+        if rep == 0:
+            wp.log(f"{s['method']} {s['sweep']}={s['value']:g}: {walls[i][0]:.1f} s")
+
+    def expensive(i):
+        return bool(walls[i]) and walls[i][0] > args.expensive
+
+    # The first run of every setting, then the cheap settings' repeats, interleaved over the
+    # settings, one at a time; the expensive settings' repeats last, --expensive-jobs at a time.
     for rep in range(args.repeats):
         t0 = time.time()
         for i, s in enumerate(plan):
-            if i in failures or (rep > 0 and walls[i] and walls[i][0] > args.expensive):
+            if i in failures or len(walls[i]) > rep or (rep > 0 and expensive(i)):
                 continue
-            summary, failure, out = run(args, s, work)
-            if failure:
-                failures[i] = failure
-                wp.log(f"{s['method']} {s['sweep']}={s['value']:g}: FAILED: {failure}")
-                continue
-            walls[i].append(summary["solver"]["wall_s"])
-            if rep == 0:
-                first[i] = summary
-                errors[i] = reference.errors(wp.read_history(out))
-                wp.log(f"{s['method']} {s['sweep']}={s['value']:g}: {walls[i][0]:.1f} s, worst peak error "
-                       f"{max(errors[i][f'{q}_peak_on_raw'] for q, _ in QUANTITIES):.2e}")
-        wp.log(f"repeat {rep + 1}/{args.repeats}: {time.time() - t0:.0f} s")
+            record(i, s, *run(args, s, work), rep)
+        wp.log(f"repeat {rep + 1}/{args.repeats} of the cheap settings: {time.time() - t0:.0f} s")
+    pending = [(rep, i) for rep in range(1, args.repeats) for i, s in enumerate(plan)
+               if i not in failures and expensive(i) and len(walls[i]) <= rep]
+    if pending:
+        t0 = time.time()
+        wp.log(f"{len(pending)} repeats of the settings above {args.expensive:g} s, {args.expensive_jobs} at a time ...")
+        with concurrent.futures.ThreadPoolExecutor(max_workers=args.expensive_jobs) as pool:
+            futures = {pool.submit(run, args, plan[i], work, False, f"-repeat{rep}"): (rep, i) for rep, i in pending}
+            for future in concurrent.futures.as_completed(futures):
+                rep, i = futures[future]
+                record(i, plan[i], *future.result(), rep)
+        wp.log(f"expensive repeats: {time.time() - t0:.0f} s")
+    for i, s in enumerate(plan):  # errors from each setting's first output folder (deterministic runs)
+        out = work / slug(s)
+        if i in failures or not (out / "summary.json").exists():
+            continue
+        first[i] = json.loads((out / "summary.json").read_text())
+        errors[i] = reference.errors(wp.read_history(out))
+        wp.log(f"{s['method']} {s['sweep']}={s['value']:g}: median {statistics.median(walls[i]):.2f} s of "
+               f"{len(walls[i])}, worst peak error {max(errors[i][f'{q}_peak_on_raw'] for q, _ in QUANTITIES):.2e}")
     rows = list(ref_rows)
     for i, s in enumerate(plan):
         row = dict(role="sweep", method=s["method"], sweep=s["sweep"], value=s["value"],
@@ -255,6 +315,29 @@ def main():
     print("Files: " + ", ".join(str(p.relative_to(ROOT) if p.is_relative_to(ROOT) else p) for p in files))
 
 
+class Journal:
+    """The timed walls so far, per setting, in a JSON file beside the runs (written after each
+    run): --resume takes them up after an interruption, for settings whose command is the same."""
+
+    def __init__(self, path, resume):
+        self.path, self.lock = path, threading.Lock()
+        self.data = json.loads(path.read_text()) if resume and path.exists() else {}
+
+    def walls(self, key, wanted):
+        entry = self.data.get(key)
+        return list(entry["walls"]) if entry and entry["wanted"] == wanted else []
+
+    def add(self, key, wanted, wall):
+        with self.lock:
+            entry = self.data.get(key)
+            if not entry or entry["wanted"] != wanted:
+                entry = self.data[key] = {"wanted": wanted, "walls": []}
+            entry["walls"].append(wall)
+            tmp = self.path.with_suffix(".partial")
+            tmp.write_text(json.dumps(self.data, indent=1))
+            tmp.replace(self.path)
+
+
 def machine_note_text(before, after, elapsed):
     return (f"{before['nproc']} cores, {before['cpu']}, Linux {before['kernel']}; load average (1 min) "
             f"{before['load'][0]:.2f} before, {after['load'][0]:.2f} after; {elapsed / 60:.1f} min in all")
@@ -265,8 +348,9 @@ def markdown(args, rows, floor, peaks, machine):
     simulated = args.duration
     lines = ["## Work–precision: the default scenario (jiaoxin.toml)\n",
              f"{datetime.datetime.now().isoformat(timespec='minutes')}; machine: {machine}. Output {args.rate:g} Hz, "
-             f"{simulated:g} s simulated (train on the bridge to {T_EXIT} s). Wall: median of up to {args.repeats} "
-             f"repeats (settings above {args.expensive:g} s once).\n",
+             f"{simulated:g} s simulated (train on the bridge to {T_EXIT} s). Wall: median of {args.repeats} "
+             f"repeats (for settings above {args.expensive:g} s, the first alone and the others "
+             f"{args.expensive_jobs} at a time).\n",
              "Reference peaks (raw, on the bridge): " + ", ".join(
                  f"{name} {peaks[f'{q}_on_raw']:.4g} m/s²" for q, name in QUANTITIES) + ".\n",
              "Reference − ARKODE check (peak, raw, on): " + ", ".join(
@@ -281,9 +365,8 @@ def markdown(args, rows, floor, peaks, machine):
                      f"{worst_peak_error(r, 'on', 'lp'):.2e} | {worst_peak_error(r, 'after', 'raw'):.2e} |")
     paper = next((r for r in sweep if r["paper_setting"]), None)
     ok = [r for r in sweep if worst_peak_error(r, "on", "raw") <= 0.01]
-    adaptive = sorted((r for r in ok if r["method"] in ("ida", "arkode")), key=lambda r: r["wall_median_s"])
-    fixed = sorted((r for r in ok if r["method"] in ("newmark", "generalized-alpha") or
-                    r["method"].startswith("newmark-staggered")), key=lambda r: r["wall_median_s"])
+    adaptive = sorted((r for r in ok if is_adaptive(r["method"])), key=lambda r: r["wall_median_s"])
+    fixed = sorted((r for r in ok if not is_adaptive(r["method"])), key=lambda r: r["wall_median_s"])
     lines.append("")
     if paper and adaptive:
         a = adaptive[0]

@@ -293,36 +293,92 @@ void CoupledSystem::tangent(double t, const Vector&, const Vector&, TangentCoeff
   // The system is linear in (u, v) for a given t: the tangent is independent of the state.
   const Index v0 = vehicle_begin();
   const Kinematics& now = kinematics(t);
-  std::vector<Triplet> triplets;
-  std::vector<std::pair<Index, std::pair<double, double>>> support;  // unknown → (L, L')
+  std::vector<Triplet>& terms = coupling_terms_;
+  terms.clear();
+  std::array<std::pair<Index, std::pair<double, double>>, AxisInterpolation::kMaxTerms + 16> support;
   for (std::size_t k = 0; k < vehicle_.contacts.size(); ++k) {
     if (!is_active(k)) continue;
     const ContactPoint& contact = vehicle_.contacts[k];
     const AxisInterpolation& row = now.rows[k];
-    support.clear();
-    for (int j = 0; j < row.count; ++j) support.push_back({row.unknown[j], {row.value[j], row.slope[j]}});
-    for (auto [i, w] : contact.vehicle_weights) support.push_back({v0 + i, {-w, 0.0}});
-    for (auto [i, Li] : support)
-      for (auto [j, Lj] : support) {
+    std::size_t count = 0;  // unknown → (L, L')
+    for (int j = 0; j < row.count; ++j) support[count++] = {row.unknown[j], {row.value[j], row.slope[j]}};
+    if (contact.vehicle_weights.size() > support.size() - count)
+      throw std::logic_error(contact.name + ": more vehicle weights than the tangent's scratch holds");
+    for (auto [i, w] : contact.vehicle_weights) support[count++] = {v0 + i, {-w, 0.0}};
+    for (std::size_t a = 0; a < count; ++a) {
+      const auto [i, Li] = support[a];
+      for (std::size_t b = 0; b < count; ++b) {
+        const auto [j, Lj] = support[b];
         const double du = Li.first * (contact.stiffness * Lj.first +
                                       contact.damping * vehicle_.speed * Lj.second);
         const double dv = Li.first * contact.damping * Lj.first;
-        triplets.emplace_back(i, j, c.stiffness * du + c.damping * dv);
+        terms.emplace_back(i, j, c.stiffness * du + c.damping * dv);
       }
+    }
   }
   for (std::size_t j = 0; j < vehicle_.rolling_tyres.size(); ++j) {
     if (!grips(j)) continue;
     const RollingRows& rows = now.rolling[j];
     const Index heading = v0 + vehicle_.rolling_tyres[j].heading;
     for_each_slip_reaction(j, rows, [&](Index i, double R) {
-      for_each_slip_rate(j, rows, [&](Index k, double rate) { triplets.emplace_back(i, k, c.damping * R * rate); });
-      triplets.emplace_back(i, heading, -c.stiffness * R);
+      for_each_slip_rate(j, rows, [&](Index k, double rate) { terms.emplace_back(i, k, c.damping * R * rate); });
+      terms.emplace_back(i, heading, -c.stiffness * R);
     });
   }
-  SparseMatrix contacts(size(), size());
-  contacts.setFromTriplets(triplets.begin(), triplets.end());
-  G = c.mass * mass_matrix_ + c.damping * damping_ + c.stiffness * stiffness_ + contacts;
-  G.makeCompressed();
+
+  TangentPattern& pattern = tangent_pattern_;
+  const bool same = pattern.matrix.rows() == size() && pattern.coupling.size() == terms.size() &&
+                    std::equal(terms.begin(), terms.end(), pattern.coupling.begin(), [](const Triplet& x, const auto& p) {
+                      return x.row() == p.first && x.col() == p.second;
+                    });
+  if (!same) rebuild_tangent_pattern(terms);
+  G = pattern.matrix;  // the structure; its values are zero
+  double* values = G.valuePtr();
+  const auto scatter = [values](const SparseMatrix& m, const std::vector<Index>& slot, double scale) {
+    const double* x = m.valuePtr();
+    for (std::size_t e = 0; e < slot.size(); ++e) values[slot[e]] += scale * x[e];
+  };
+  scatter(mass_matrix_, pattern.mass_slot, c.mass);
+  scatter(damping_, pattern.damping_slot, c.damping);
+  scatter(stiffness_, pattern.stiffness_slot, c.stiffness);
+  for (std::size_t e = 0; e < terms.size(); ++e) values[pattern.coupling_slot[e]] += terms[e].value();
+}
+
+void CoupledSystem::rebuild_tangent_pattern(const std::vector<Triplet>& terms) const {
+  TangentPattern& pattern = tangent_pattern_;
+  std::vector<Triplet> entries;
+  const auto add_entries = [&entries](const SparseMatrix& m) {
+    for (Index j = 0; j < m.outerSize(); ++j)
+      for (SparseMatrix::InnerIterator it(m, j); it; ++it) entries.emplace_back(it.row(), it.col(), 0.0);
+  };
+  add_entries(mass_matrix_);
+  add_entries(damping_);
+  add_entries(stiffness_);
+  for (const Triplet& x : terms) entries.emplace_back(x.row(), x.col(), 0.0);
+  pattern.matrix.resize(size(), size());
+  pattern.matrix.setFromTriplets(entries.begin(), entries.end());
+  pattern.matrix.makeCompressed();
+
+  const SparseMatrix& P = pattern.matrix;
+  const auto slot_of = [&P](Index row, Index col) {
+    const Index* begin = P.innerIndexPtr() + P.outerIndexPtr()[col];
+    const Index* end = P.innerIndexPtr() + P.outerIndexPtr()[col + 1];
+    return static_cast<Index>(std::lower_bound(begin, end, row) - P.innerIndexPtr());
+  };
+  const auto slots_of = [&](const SparseMatrix& m, std::vector<Index>& slot) {
+    slot.clear();
+    for (Index j = 0; j < m.outerSize(); ++j)
+      for (SparseMatrix::InnerIterator it(m, j); it; ++it) slot.push_back(slot_of(it.row(), j));
+  };
+  slots_of(mass_matrix_, pattern.mass_slot);
+  slots_of(damping_, pattern.damping_slot);
+  slots_of(stiffness_, pattern.stiffness_slot);
+  pattern.coupling.clear();
+  pattern.coupling_slot.clear();
+  for (const Triplet& x : terms) {
+    pattern.coupling.emplace_back(x.row(), x.col());
+    pattern.coupling_slot.push_back(slot_of(x.row(), x.col()));
+  }
 }
 
 std::uint64_t CoupledSystem::pattern_epoch(double t) const {

@@ -131,11 +131,25 @@ class CoupledSystem final : public SecondOrderSystem {
   SparseMatrix vehicle_contact_stiffness_, vehicle_contact_damping_;  // Σ k·BᵀB, Σ c·BᵀB
   std::vector<Subsystem> subsystems_;
   std::vector<std::size_t> unilateral_;  // the contacts that can lift off, one mode each
-  // The system's mutable state: its modes (per contact) and the last time's kinematics (a
-  // cache). A CoupledSystem is not to be shared by two runs or threads at once (each sweep
-  // case builds its own).
+  /// The tangent's pattern for the contacts now in the equations — M, C, K and the coupling
+  /// terms the contacts add, in the order tangent() generates them — with the position of
+  /// every term in the pattern's values, so that assembling is scattering, not sorting. It is
+  /// rebuilt when the sequence of coupling positions changes (a contact entering another
+  /// element, a tyre lifting off), which tangent() checks term by term.
+  struct TangentPattern {
+    std::vector<std::pair<Index, Index>> coupling;  // (row, column) of each coupling term
+    std::vector<Index> coupling_slot, mass_slot, damping_slot, stiffness_slot;
+    SparseMatrix matrix;  // the pattern (values zero)
+  };
+  void rebuild_tangent_pattern(const std::vector<Triplet>& terms) const;
+
+  // The system's mutable state: its modes (per contact), and caches — the last time's
+  // kinematics, the tangent's pattern and scratch. A CoupledSystem is not to be shared by two
+  // runs or threads at once (each sweep case builds its own).
   mutable std::vector<char> lifted_;
   mutable Kinematics kinematics_;
+  mutable TangentPattern tangent_pattern_;
+  mutable std::vector<Triplet> coupling_terms_;
 };
 
 }  // namespace monovbi

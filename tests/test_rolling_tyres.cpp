@@ -125,9 +125,9 @@ TEST(RollingTyres, TangentIsTheDerivativeOfTheResidual) {
 }
 
 // The state-free part of the equations is computed once per time and reused (a cache keyed
-// on t): evaluations interleaved over several times, the tangent and the switching functions
-// among them, give bit for bit what a fresh system gives at each time, on a curved, canted,
-// irregular, flexible track.
+// on t), and the tangent's pattern once per set of elements under the tyres: evaluations
+// interleaved over several times give bit for bit what a fresh system gives at each time, on
+// a curved, canted, irregular, flexible track.
 TEST(RollingTyres, EvaluationsAtInterleavedTimesMatchAFreshSystem) {
   const auto arc = std::make_shared<const Alignment>(Alignment::circular_arc(40.0, 150.0, CurveDirection::right, 0.12));
   SamplingSpec sampling;
@@ -152,10 +152,16 @@ TEST(RollingTyres, EvaluationsAtInterleavedTimesMatchAFreshSystem) {
     system.interaction_forces(t, u, v, F);
     return F;
   };
-  SparseMatrix G;
+  auto tangent = [&](const CoupledSystem& system, double t) {
+    SparseMatrix G;
+    system.tangent(t, u, v, {.mass = 1.0, .damping = 2.0, .stiffness = 3.0}, G);
+    return G;
+  };
   for (double t : {1.7, 1.7, 0.4, 1.7, 2.9, 0.4}) {
     EXPECT_EQ(residual(reused, t), residual(make(), t)) << "t = " << t;
-    reused.tangent(t + 0.5, u, v, {.mass = 1.0, .damping = 2.0, .stiffness = 3.0}, G);  // another time in between
+    const SparseMatrix G = tangent(reused, t + 0.5), fresh = tangent(make(), t + 0.5);  // another time in between
+    EXPECT_EQ(G.nonZeros(), fresh.nonZeros()) << "t = " << t + 0.5;
+    EXPECT_EQ((G - fresh).norm(), 0.0) << "t = " << t + 0.5;
     EXPECT_EQ(forces(reused, t), forces(make(), t)) << "t = " << t;
     EXPECT_EQ(reused.pattern_epoch(t), make().pattern_epoch(t)) << "t = " << t;
   }
