@@ -129,18 +129,26 @@ void BM_ResidualNewTime(benchmark::State& state) { residual_case(state, true); }
 BENCHMARK(BM_Residual)->Apply(Cases);
 BENCHMARK(BM_ResidualNewTime)->Apply(Cases);
 
-void BM_Tangent(benchmark::State& state) {
+/// Same time: the kinematics and the pattern cached (a second tangent in one Jacobian call);
+/// new time, 1 µs on (the elements unchanged): the kinematics recomputed, the pattern kept —
+/// a fixed-step scheme's every step. A pattern rebuilt (a tyre entering another element)
+/// costs more again; it is counted in the runs, not here.
+void tangent_case(benchmark::State& state, bool new_time) {
   const CoupledSystem& system = simulation(static_cast<int>(state.range(0)), static_cast<int>(state.range(1))).system();
   const State x(system.size());
   SparseMatrix G;
+  std::int64_t iteration = 0;
   for (auto _ : state) {
-    system.tangent(kTime, x.u, x.v, kIdaCoefficients, G);
+    system.tangent(evaluation_time(new_time, iteration++), x.u, x.v, kIdaCoefficients, G);
     benchmark::DoNotOptimize(G.valuePtr());
   }
   describe(state, system);
   state.counters["nnz_G"] = static_cast<double>(G.nonZeros());
 }
+void BM_Tangent(benchmark::State& state) { tangent_case(state, false); }
+void BM_TangentNewTime(benchmark::State& state) { tangent_case(state, true); }
 BENCHMARK(BM_Tangent)->Apply(Cases);
+BENCHMARK(BM_TangentNewTime)->Apply(Cases);
 
 void interaction_forces_case(benchmark::State& state, bool new_time) {
   const CoupledSystem& system = simulation(static_cast<int>(state.range(0)), static_cast<int>(state.range(1))).system();

@@ -1,6 +1,7 @@
 #include "model/coupled_system.hpp"
 
 #include <algorithm>
+#include <cassert>
 #include <cmath>
 #include <stdexcept>
 #include <utility>
@@ -88,6 +89,11 @@ CoupledSystem::CoupledSystem(std::shared_ptr<const Bridge> bridge, VehicleModel 
     if (surface.kind == Kind::running) point.offset_y = surface.across;
     section_points_.push_back(point);
   }
+  for (const ContactPoint& contact : vehicle_.contacts)
+    if (contact.vehicle_weights.size() > kMaxContactSupport - AxisInterpolation::kMaxTerms)
+      throw std::invalid_argument(contact.name + ": more than " +
+                                  std::to_string(kMaxContactSupport - AxisInterpolation::kMaxTerms) +
+                                  " vehicle unknowns on one contact");
   lifted_.assign(vehicle_.contacts.size(), 0);
   for (std::size_t k = 0; k < vehicle_.contacts.size(); ++k)
     if (vehicle_.contacts[k].unilateral && is_stiff(k)) unilateral_.push_back(k);
@@ -117,6 +123,7 @@ CoupledSystem::RollingRows CoupledSystem::rolling_rows(std::size_t j, double t) 
 const CoupledSystem::Kinematics& CoupledSystem::kinematics(double t) const {
   Kinematics& now = kinematics_;
   if (t == now.t) return now;
+  now.t = std::numeric_limits<double>::quiet_NaN();  // invalid until complete
   const std::size_t contacts = vehicle_.contacts.size(), tyres = vehicle_.rolling_tyres.size();
   now.rows.resize(contacts);
   now.offsets.resize(contacts);
@@ -295,15 +302,15 @@ void CoupledSystem::tangent(double t, const Vector&, const Vector&, TangentCoeff
   const Kinematics& now = kinematics(t);
   std::vector<Triplet>& terms = coupling_terms_;
   terms.clear();
-  std::array<std::pair<Index, std::pair<double, double>>, AxisInterpolation::kMaxTerms + 16> support;
+  // A contact's unknowns with (L, L'): its bridge row, then its vehicle weights (the
+  // constructor checks that they fit).
+  std::array<std::pair<Index, std::pair<double, double>>, kMaxContactSupport> support;
   for (std::size_t k = 0; k < vehicle_.contacts.size(); ++k) {
     if (!is_active(k)) continue;
     const ContactPoint& contact = vehicle_.contacts[k];
     const AxisInterpolation& row = now.rows[k];
-    std::size_t count = 0;  // unknown → (L, L')
+    std::size_t count = 0;
     for (int j = 0; j < row.count; ++j) support[count++] = {row.unknown[j], {row.value[j], row.slope[j]}};
-    if (contact.vehicle_weights.size() > support.size() - count)
-      throw std::logic_error(contact.name + ": more vehicle weights than the tangent's scratch holds");
     for (auto [i, w] : contact.vehicle_weights) support[count++] = {v0 + i, {-w, 0.0}};
     for (std::size_t a = 0; a < count; ++a) {
       const auto [i, Li] = support[a];
@@ -345,6 +352,8 @@ void CoupledSystem::tangent(double t, const Vector&, const Vector&, TangentCoeff
 }
 
 void CoupledSystem::rebuild_tangent_pattern(const std::vector<Triplet>& terms) const {
+  // The scatter indexes M, C and K's value arrays in iteration order: compressed storage.
+  assert(mass_matrix_.isCompressed() && damping_.isCompressed() && stiffness_.isCompressed());
   TangentPattern& pattern = tangent_pattern_;
   std::vector<Triplet> entries;
   const auto add_entries = [&entries](const SparseMatrix& m) {

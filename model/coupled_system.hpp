@@ -142,6 +142,9 @@ class CoupledSystem final : public SecondOrderSystem {
     SparseMatrix matrix;  // the pattern (values zero)
   };
   void rebuild_tangent_pattern(const std::vector<Triplet>& terms) const;
+  /// The most unknowns one contact couples: its bridge row and its vehicle weights (a
+  /// monorail tyre has at most 5, its bogie's degrees of freedom).
+  static constexpr std::size_t kMaxContactSupport = AxisInterpolation::kMaxTerms + 16;
 
   // The system's mutable state: its modes (per contact), and caches — the last time's
   // kinematics, the tangent's pattern and scratch. A CoupledSystem is not to be shared by two

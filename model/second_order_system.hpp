@@ -92,8 +92,9 @@ class SecondOrderSystem {
   }
 
   /// Turns mode m on where direction[m] > 0, off where < 0, leaves it where 0; returns
-  /// whether any changed. Modes are the system's only mutable state: a run sets them all
-  /// from the signs at its start.
+  /// whether any changed. Modes are the system's only mutable state that changes its
+  /// equations (an implementation may also cache what depends on t alone): a run sets them
+  /// all from the signs at its start.
   virtual bool set_modes(std::span<const int> direction) const {
     (void)direction;
     return false;

@@ -136,7 +136,9 @@ TEST(RollingTyres, EvaluationsAtInterleavedTimesMatchAFreshSystem) {
   const auto rough = std::make_shared<const TrackIrregularity>(TrackIrregularity::sample(
       spectrum_by_name("fra-6", ProfileKind::vertical), spectrum_by_name("fra-6", ProfileKind::lateral), 3, sampling));
   const auto make = [&] {
-    return CoupledSystem(bridge_on(arc), make_monorail_train({chongqing_jiaoxin_car(true)}, kSpeed), false, rough);
+    VehicleModel train = make_monorail_train({chongqing_jiaoxin_car(true)}, kSpeed);
+    for (ContactPoint& contact : train.contacts) contact.unilateral = true;  // modes to switch below
+    return CoupledSystem(bridge_on(arc), std::move(train), false, rough);
   };
   const CoupledSystem reused = make();
   const Index n = reused.size();
@@ -157,14 +159,38 @@ TEST(RollingTyres, EvaluationsAtInterleavedTimesMatchAFreshSystem) {
     system.tangent(t, u, v, {.mass = 1.0, .damping = 2.0, .stiffness = 3.0}, G);
     return G;
   };
+  auto switching = [&](const CoupledSystem& system, double t) {
+    std::vector<double> g(system.mode_count());
+    system.switching_functions(t, u, v, g);
+    return g;
+  };
+  // Tangents at another time in between, the same elements under the tyres (t + 1e-4 s: the
+  // pattern kept, new values) or other ones (t + 0.5 s: the pattern rebuilt).
   for (double t : {1.7, 1.7, 0.4, 1.7, 2.9, 0.4}) {
     EXPECT_EQ(residual(reused, t), residual(make(), t)) << "t = " << t;
-    const SparseMatrix G = tangent(reused, t + 0.5), fresh = tangent(make(), t + 0.5);  // another time in between
-    EXPECT_EQ(G.nonZeros(), fresh.nonZeros()) << "t = " << t + 0.5;
-    EXPECT_EQ((G - fresh).norm(), 0.0) << "t = " << t + 0.5;
+    for (double dt : {1e-4, 0.5, 1e-4}) {
+      const SparseMatrix G = tangent(reused, t + dt), fresh = tangent(make(), t + dt);
+      EXPECT_EQ(G.nonZeros(), fresh.nonZeros()) << "t = " << t + dt;
+      EXPECT_EQ((G - fresh).norm(), 0.0) << "t = " << t + dt;
+    }
     EXPECT_EQ(forces(reused, t), forces(make(), t)) << "t = " << t;
+    EXPECT_EQ(switching(reused, t), switching(make(), t)) << "t = " << t;
     EXPECT_EQ(reused.pattern_epoch(t), make().pattern_epoch(t)) << "t = " << t;
   }
+  // Tyres lifting off change the equations and the pattern at the same time: the reused
+  // system, its kinematics and pattern current for t, agrees with a fresh one in those modes.
+  const double t = 1.7;
+  const std::vector<int> lift(reused.mode_count(), -1);  // every tyre off: its couplings leave the pattern
+  const SparseMatrix before = tangent(reused, t);
+  ASSERT_TRUE(reused.set_modes(lift));
+  const CoupledSystem lifted = make();
+  ASSERT_TRUE(lifted.set_modes(lift));
+  EXPECT_EQ(residual(reused, t), residual(lifted, t));
+  const SparseMatrix G = tangent(reused, t), fresh = tangent(lifted, t);
+  EXPECT_LT(G.nonZeros(), before.nonZeros());
+  EXPECT_EQ(G.nonZeros(), fresh.nonZeros());
+  EXPECT_EQ((G - fresh).norm(), 0.0);
+  EXPECT_EQ(reused.pattern_epoch(t), lifted.pattern_epoch(t));
   EXPECT_LT(testing::tangent_error(reused, 1.7, u, v, a), 1e-6);  // after all that, still the derivative
 }
 
