@@ -444,8 +444,10 @@ CSV_FIELDS = (["variant", "role", "method", "solver", "table", "sweep", "value",
                "wall_min_s", "wall_max_s", "load1_median"] + COUNTERS + ["counters_repeatable"])
 
 
-def write_csv(path, rows):
-    fields = CSV_FIELDS + metric_names()
+def write_csv(path, rows, fields=None):
+    """rows as CSV (floats to 6 digits), written beside and moved into place; fields: the
+    columns, by default this study's."""
+    fields = fields or CSV_FIELDS + metric_names()
     tmp = path.with_suffix(".csv.partial")
     with open(tmp, "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=fields, extrasaction="ignore")

@@ -30,11 +30,9 @@ a Markdown summary. See benchmarks/README.md and docs/benchmarks.md.
 """
 import argparse
 import concurrent.futures
-import csv
 import datetime
 import json
 import math
-import os
 import shutil
 import statistics
 import sys
@@ -42,7 +40,6 @@ import threading
 import time
 from pathlib import Path
 
-import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 import work_precision as wp  # noqa: E402  (the filter, the runner, the machine note)
@@ -109,7 +106,6 @@ def run(args, s, work, reuse=False, suffix=""):
     record = out / "settings.txt"
     wanted = wanted_text(args, s)
     if reuse and record.exists() and record.read_text() == wanted and (out / "summary.json").exists():
-        import json
         return json.loads((out / "summary.json").read_text()), None, out
     summary, failure = wp.run_monovbi(args, s["sets"], out)
     if not failure:
@@ -302,13 +298,7 @@ def main():
     fields = ["role", "method", "sweep", "value", "paper_setting", "failure", "repeats", "wall_median_s"] + \
         wp.COUNTERS + metric_names()
     csv_path = results / "work_precision_train.csv"
-    tmp = csv_path.with_suffix(".csv.partial")
-    with open(tmp, "w", newline="") as f:
-        w = csv.DictWriter(f, fieldnames=fields, extrasaction="ignore")
-        w.writeheader()
-        for r in rows:
-            w.writerow({k: (f"{v:.6g}" if isinstance(v, float) else v) for k, v in r.items()})
-    tmp.replace(csv_path)
+    wp.write_csv(csv_path, rows, fields)
     files = [csv_path] + plot(args, rows, floor, results)
     after = machine_note_text(before, wp.machine_note(), time.time() - started)
     print(markdown(args, rows, floor, reference.peaks(), after))
