@@ -64,6 +64,8 @@ nlohmann::ordered_json make_summary(const Simulation& simulation, const RunResul
                        {"jacobian_evaluations", c.jacobian_evaluations},
                        {"factorizations", c.factorizations},
                        {"symbolic_analyses", c.symbolic_analyses},
+                       {"linear_solves", c.linear_solves},
+                       {"jacobian_reuses", c.jacobian_reuses},
                        {"nonlinear_iterations", c.nonlinear_iterations},
                        {"failures", c.failures},
                        {"mode_switches", c.mode_switches}};

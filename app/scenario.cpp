@@ -337,6 +337,11 @@ void read_solver(KeyReader& keys, IntegratorOptions& solver) {
   solver.fixed_step = checked(keys, "solver.fixed_step", keys.number_or("solver.fixed_step", 0.0, "s"),
                               non_negative, "must not be negative");
   if (auto table = keys.optional_string("solver.table")) solver.table = *table;
+  if (auto linear = keys.optional_string("solver.linear_solver")) {
+    if (*linear != "schur" && *linear != "full")
+      keys.fail("solver.linear_solver", fmt::format("unknown linear solver '{}' (expected schur or full)", *linear));
+    solver.linear_solver = *linear;
+  }
   if (auto n = keys.optional_integer("solver.max_steps")) {
     if (*n < 1) keys.fail("solver.max_steps", "must be a positive integer");
     solver.max_steps = *n;

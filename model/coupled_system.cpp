@@ -295,12 +295,11 @@ void CoupledSystem::residual(double t, const Vector& u, const Vector& v, const V
   add_curve_loads(t, r, v0, -1.0);  // r = … − f: in place, no allocation in the residual
 }
 
-void CoupledSystem::tangent(double t, const Vector&, const Vector&, TangentCoefficients c,
-                            SparseMatrix& G) const {
-  // The system is linear in (u, v) for a given t: the tangent is independent of the state.
+void CoupledSystem::generate_coupling_terms(double t) const {
+  // The system is linear in (u, v) for a given t: the terms are independent of the state.
   const Index v0 = vehicle_begin();
   const Kinematics& now = kinematics(t);
-  std::vector<Triplet>& terms = coupling_terms_;
+  std::vector<CouplingTerm>& terms = coupling_terms_;
   terms.clear();
   // A contact's unknowns with (L, L'): its bridge row, then its vehicle weights (the
   // constructor checks that they fit).
@@ -316,10 +315,9 @@ void CoupledSystem::tangent(double t, const Vector&, const Vector&, TangentCoeff
       const auto [i, Li] = support[a];
       for (std::size_t b = 0; b < count; ++b) {
         const auto [j, Lj] = support[b];
-        const double du = Li.first * (contact.stiffness * Lj.first +
-                                      contact.damping * vehicle_.speed * Lj.second);
-        const double dv = Li.first * contact.damping * Lj.first;
-        terms.emplace_back(i, j, c.stiffness * du + c.damping * dv);
+        terms.push_back({i, j,
+                         Li.first * (contact.stiffness * Lj.first + contact.damping * vehicle_.speed * Lj.second),
+                         Li.first * contact.damping * Lj.first});
       }
     }
   }
@@ -328,30 +326,50 @@ void CoupledSystem::tangent(double t, const Vector&, const Vector&, TangentCoeff
     const RollingRows& rows = now.rolling[j];
     const Index heading = v0 + vehicle_.rolling_tyres[j].heading;
     for_each_slip_reaction(j, rows, [&](Index i, double R) {
-      for_each_slip_rate(j, rows, [&](Index k, double rate) { terms.emplace_back(i, k, c.damping * R * rate); });
-      terms.emplace_back(i, heading, -c.stiffness * R);
+      for_each_slip_rate(j, rows, [&](Index k, double rate) { terms.push_back({i, k, 0.0, R * rate}); });
+      terms.push_back({i, heading, -R, 0.0});
     });
   }
 
   TangentPattern& pattern = tangent_pattern_;
   const bool same = pattern.matrix.rows() == size() && pattern.coupling.size() == terms.size() &&
-                    std::equal(terms.begin(), terms.end(), pattern.coupling.begin(), [](const Triplet& x, const auto& p) {
-                      return x.row() == p.first && x.col() == p.second;
+                    std::equal(terms.begin(), terms.end(), pattern.coupling.begin(), [](const CouplingTerm& x, const auto& p) {
+                      return x.row == p.first && x.column == p.second;
                     });
   if (!same) rebuild_tangent_pattern(terms);
-  G = pattern.matrix;  // the structure; its values are zero
+}
+
+void CoupledSystem::assemble_tangent(TangentCoefficients c, SparseMatrix& G) const {
+  const TangentPattern& pattern = tangent_pattern_;
+  G = pattern.matrix;  // the structure; its values are zero (no allocation once G has the room)
   double* values = G.valuePtr();
   const auto scatter = [values](const SparseMatrix& m, const std::vector<Index>& slot, double scale) {
+    if (scale == 0.0) return;
     const double* x = m.valuePtr();
     for (std::size_t e = 0; e < slot.size(); ++e) values[slot[e]] += scale * x[e];
   };
   scatter(mass_matrix_, pattern.mass_slot, c.mass);
   scatter(damping_, pattern.damping_slot, c.damping);
   scatter(stiffness_, pattern.stiffness_slot, c.stiffness);
-  for (std::size_t e = 0; e < terms.size(); ++e) values[pattern.coupling_slot[e]] += terms[e].value();
+  const std::vector<CouplingTerm>& terms = coupling_terms_;
+  for (std::size_t e = 0; e < terms.size(); ++e)
+    values[pattern.coupling_slot[e]] += c.stiffness * terms[e].by_u + c.damping * terms[e].by_v;
 }
 
-void CoupledSystem::rebuild_tangent_pattern(const std::vector<Triplet>& terms) const {
+void CoupledSystem::tangent(double t, const Vector&, const Vector&, TangentCoefficients c,
+                            SparseMatrix& G) const {
+  generate_coupling_terms(t);
+  assemble_tangent(c, G);
+}
+
+void CoupledSystem::tangent_blocks(double t, const Vector&, const Vector&, SparseMatrix& by_u,
+                                   SparseMatrix& by_v) const {
+  generate_coupling_terms(t);
+  assemble_tangent({.stiffness = 1.0}, by_u);
+  assemble_tangent({.damping = 1.0}, by_v);
+}
+
+void CoupledSystem::rebuild_tangent_pattern(const std::vector<CouplingTerm>& terms) const {
   // The scatter indexes M, C and K's value arrays in iteration order: compressed storage.
   assert(mass_matrix_.isCompressed() && damping_.isCompressed() && stiffness_.isCompressed());
   TangentPattern& pattern = tangent_pattern_;
@@ -363,7 +381,7 @@ void CoupledSystem::rebuild_tangent_pattern(const std::vector<Triplet>& terms) c
   add_entries(mass_matrix_);
   add_entries(damping_);
   add_entries(stiffness_);
-  for (const Triplet& x : terms) entries.emplace_back(x.row(), x.col(), 0.0);
+  for (const CouplingTerm& x : terms) entries.emplace_back(x.row, x.column, 0.0);
   pattern.matrix.resize(size(), size());
   pattern.matrix.setFromTriplets(entries.begin(), entries.end());
   pattern.matrix.makeCompressed();
@@ -384,9 +402,9 @@ void CoupledSystem::rebuild_tangent_pattern(const std::vector<Triplet>& terms) c
   slots_of(stiffness_, pattern.stiffness_slot);
   pattern.coupling.clear();
   pattern.coupling_slot.clear();
-  for (const Triplet& x : terms) {
-    pattern.coupling.emplace_back(x.row(), x.col());
-    pattern.coupling_slot.push_back(slot_of(x.row(), x.col()));
+  for (const CouplingTerm& x : terms) {
+    pattern.coupling.emplace_back(x.row, x.column);
+    pattern.coupling_slot.push_back(slot_of(x.row, x.column));
   }
 }
 

@@ -36,6 +36,9 @@ class CoupledSystem final : public SecondOrderSystem {
                 Vector& r) const override;
   void tangent(double t, const Vector& u, const Vector& v, TangentCoefficients c,
                SparseMatrix& G) const override;
+  /// One pass over the contacts for both blocks.
+  void tangent_blocks(double t, const Vector& u, const Vector& v, SparseMatrix& by_u,
+                      SparseMatrix& by_v) const override;
   std::uint64_t pattern_epoch(double t) const override;
   std::vector<double> breakpoints(double t0, double t1) const override;
   std::span<const Subsystem> subsystems() const override { return subsystems_; }
@@ -141,7 +144,16 @@ class CoupledSystem final : public SecondOrderSystem {
     std::vector<Index> coupling_slot, mass_slot, damping_slot, stiffness_slot;
     SparseMatrix matrix;  // the pattern (values zero)
   };
-  void rebuild_tangent_pattern(const std::vector<Triplet>& terms) const;
+  /// A term the contacts add to the tangent at (row, column): its parts of ∂r/∂u and ∂r/∂v.
+  struct CouplingTerm {
+    Index row, column;
+    double by_u, by_v;
+  };
+  /// The contacts' terms at t into coupling_terms_, with the pattern rebuilt if they moved.
+  void generate_coupling_terms(double t) const;
+  /// G = c.mass·M + c.damping·∂r/∂v + c.stiffness·∂r/∂u from the terms last generated.
+  void assemble_tangent(TangentCoefficients c, SparseMatrix& G) const;
+  void rebuild_tangent_pattern(const std::vector<CouplingTerm>& terms) const;
   /// The most unknowns one contact couples: its bridge row and its vehicle weights (a
   /// monorail tyre has at most 5, its bogie's degrees of freedom).
   static constexpr std::size_t kMaxContactSupport = AxisInterpolation::kMaxTerms + 16;
@@ -152,7 +164,7 @@ class CoupledSystem final : public SecondOrderSystem {
   mutable std::vector<char> lifted_;
   mutable Kinematics kinematics_;
   mutable TangentPattern tangent_pattern_;
-  mutable std::vector<Triplet> coupling_terms_;
+  mutable std::vector<CouplingTerm> coupling_terms_;
 };
 
 }  // namespace monovbi

@@ -55,6 +55,17 @@ class SecondOrderSystem {
   virtual void tangent(double t, const Vector& u, const Vector& v, TangentCoefficients c,
                        SparseMatrix& G) const = 0;
 
+  /// ∂r/∂u and ∂r/∂v at (t, u, v), both on tangent()'s pattern (M's diagonal included), from
+  /// one evaluation: with M they give c.mass·M + c.damping·∂r/∂v + c.stiffness·∂r/∂u for any c
+  /// without calling back, which a solver needs when it keeps a Jacobian across steps of
+  /// different size. The default calls tangent() twice; a system whose tangent is costly
+  /// computes both in one pass.
+  virtual void tangent_blocks(double t, const Vector& u, const Vector& v, SparseMatrix& by_u,
+                              SparseMatrix& by_v) const {
+    tangent(t, u, v, {.stiffness = 1.0}, by_u);
+    tangent(t, u, v, {.damping = 1.0}, by_v);
+  }
+
   /// Changes exactly when the tangent's pattern changes (a tyre enters another element).
   [[nodiscard]] virtual std::uint64_t pattern_epoch(double t) const = 0;
 

@@ -5,6 +5,7 @@ add_library(monovbi_solvers
   generalized_alpha.cpp
   staggered_newmark.cpp
   sundials_support.cpp
+  second_order_newton.cpp
   ida_integrator.cpp
   arkode_integrator.cpp
 )

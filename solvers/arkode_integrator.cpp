@@ -5,8 +5,11 @@
 //     y' = f_i(t, y) = [ v ; −M⁻¹ r(t, u, v, 0) ].
 //
 // The lumped M⁻¹ is folded into f_i: ARKStep's own mass-matrix support costs O(N²) per setup in
-// 6.4 (SUNMatScaleAdd). Jacobian ∂f_i/∂y = [[0, I], [−M⁻¹ ∂r/∂u, −M⁻¹ ∂r/∂v]], with the zero
-// diagonal of the upper-left block stored, so that ARKStep's I − γJ needs no new entries.
+// 6.4 (SUNMatScaleAdd). Jacobian ∂f_i/∂y = [[0, I], [−M⁻¹ ∂r/∂u, −M⁻¹ ∂r/∂v]]. By default
+// ARKStep's I − γJ is solved through its Schur complement M + γ ∂r/∂v + γ² ∂r/∂u on n unknowns
+// (second_order_newton.hpp), which keeps ∂r/∂u and ∂r/∂v, not M⁻¹ times them, so that a saved
+// Jacobian serves any γ; with linear_solver = "full" the 2n matrix is stored, the zero
+// diagonal of its upper-left block included, so that I − γJ needs no new entries.
 // ARKStepSetLinear is not called: it would refactor at every stage of a time-varying system.
 
 #include <memory>
@@ -74,13 +77,17 @@ int arkode_jacobian(double t, N_Vector y, N_Vector /*fy*/, SUNMatrix J, void* us
   auto& state = *static_cast<CallbackState*>(user_data);
   return state.guard.run([&] {
     const double te = state.load(t, y);
+    ++state.jacobian_evaluations;
+    if (state.second_order) {
+      state.second_order->write(J, te, state.u, state.v, BlockForm::arkode_jacobian());
+      return;
+    }
     state.evaluate_tangents(te, {.stiffness = 1.0}, {.damping = 1.0});
     const Vector minus_inverse_mass = -state.system.mass_diagonal().cwiseInverse();
     scale_rows(state.by_u, minus_inverse_mass);
     scale_rows(state.by_v, minus_inverse_mass);
     state.newton->write(J, state.system.pattern_epoch(te), Block::identity(0.0),
                         Block::identity(1.0), Block::sparse(state.by_u), Block::sparse(state.by_v));
-    ++state.jacobian_evaluations;
   });
 }
 
@@ -156,8 +163,7 @@ class ArkodeStepper final : public SundialsStepper {
 
  private:
   void attach_linear_solver() {
-    const NewtonMatrix& newton = *state().newton;
-    check_linear(ARKStepSetLinearSolver(memory(), newton.solver(), newton.matrix()),
+    check_linear(ARKStepSetLinearSolver(memory(), state().newton_solver(), state().newton_matrix()),
                  "ARKStepSetLinearSolver");
     check_linear(ARKStepSetJacFn(memory(), arkode_jacobian), "ARKStepSetJacFn");
   }
@@ -203,7 +209,7 @@ class ArkodeStepper final : public SundialsStepper {
 class ArkodeIntegrator final : public Integrator {
  public:
   explicit ArkodeIntegrator(const IntegratorOptions& options)
-      : options_(options), table_(load_table(options.table)) {
+      : options_(options), form_(newton_form(options.linear_solver)), table_(load_table(options.table)) {
     if (table_->d == nullptr && !(options.fixed_step > 0.0))
       throw std::invalid_argument(fmt::format(
           "ARKODE table '{}' has no embedded error estimate: set a fixed step", options.table));
@@ -213,7 +219,7 @@ class ArkodeIntegrator final : public Integrator {
                            const std::vector<double>& output_times,
                            const Observer& observe) override {
     return integrate_in_segments(
-        system, u0, v0, output_times, observe, options_.max_steps,
+        system, u0, v0, output_times, observe, options_.max_steps, form_,
         [this](CallbackState& state, const InitialState& start) -> std::unique_ptr<Stepper> {
           return std::make_unique<ArkodeStepper>(state, options_, table_.get(), start);
         });
@@ -221,6 +227,7 @@ class ArkodeIntegrator final : public Integrator {
 
  private:
   IntegratorOptions options_;
+  NewtonForm form_;
   OwnedTable table_;
 };
 

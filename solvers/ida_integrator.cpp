@@ -4,7 +4,9 @@
 //
 //     F(t, y, y') = [ y'_u − v ; r(t, u, v, y'_v) ] = 0,
 //
-// Newton matrix ∂F/∂y + cj ∂F/∂y' = [[cj I, −I], [∂r/∂u, ∂r/∂v + cj M]], factored by KLU.
+// Newton matrix ∂F/∂y + cj ∂F/∂y' = [[cj I, −I], [∂r/∂u, ∂r/∂v + cj M]], solved through its
+// Schur complement cj²M + cj ∂r/∂v + ∂r/∂u on n unknowns (second_order_newton.hpp) or, with
+// linear_solver = "full", factored whole by KLU.
 
 #include <ida/ida.h>
 #include <ida/ida_ls.h>
@@ -35,10 +37,14 @@ int ida_jacobian(double t, double cj, N_Vector y, N_Vector /*yp*/, N_Vector /*F*
   auto& state = *static_cast<CallbackState*>(user_data);
   return state.guard.run([&] {
     const double te = state.load(t, y);
-    state.evaluate_tangents(te, {.stiffness = 1.0}, {.mass = cj, .damping = 1.0});
-    state.newton->write(J, state.system.pattern_epoch(te), Block::identity(cj),
-                        Block::identity(-1.0), Block::sparse(state.by_u),
-                        Block::sparse(state.by_v));
+    if (state.second_order) {
+      state.second_order->write(J, te, state.u, state.v, BlockForm::ida(cj));
+    } else {
+      state.evaluate_tangents(te, {.stiffness = 1.0}, {.mass = cj, .damping = 1.0});
+      state.newton->write(J, state.system.pattern_epoch(te), Block::identity(cj),
+                          Block::identity(-1.0), Block::sparse(state.by_u),
+                          Block::sparse(state.by_v));
+    }
     ++state.jacobian_evaluations;
   });
 }
@@ -112,8 +118,7 @@ class IdaStepper final : public SundialsStepper {
  private:
   /// IDASetJacFn only after IDASetLinearSolver, which resets the Jacobian to difference quotients.
   void attach_linear_solver() {
-    const NewtonMatrix& newton = *state().newton;
-    check_linear(IDASetLinearSolver(memory(), newton.solver(), newton.matrix()),
+    check_linear(IDASetLinearSolver(memory(), state().newton_solver(), state().newton_matrix()),
                  "IDASetLinearSolver");
     check_linear(IDASetJacFn(memory(), ida_jacobian), "IDASetJacFn");
   }
@@ -123,13 +128,14 @@ class IdaStepper final : public SundialsStepper {
 
 class IdaIntegrator final : public Integrator {
  public:
-  explicit IdaIntegrator(const IntegratorOptions& options) : options_(options) {}
+  explicit IdaIntegrator(const IntegratorOptions& options)
+      : options_(options), form_(newton_form(options.linear_solver)) {}
 
   SolverCounters integrate(const SecondOrderSystem& system, const Vector& u0, const Vector& v0,
                            const std::vector<double>& output_times,
                            const Observer& observe) override {
     return integrate_in_segments(
-        system, u0, v0, output_times, observe, options_.max_steps,
+        system, u0, v0, output_times, observe, options_.max_steps, form_,
         [this](CallbackState& state, const InitialState& start) -> std::unique_ptr<Stepper> {
           return std::make_unique<IdaStepper>(state, options_, start);
         });
@@ -137,6 +143,7 @@ class IdaIntegrator final : public Integrator {
 
  private:
   IntegratorOptions options_;
+  NewtonForm form_;
 };
 
 }  // namespace

@@ -27,6 +27,7 @@ struct IntegratorOptions {
   double fixed_step = 0.0;            ///< s; > 0 makes arkode take fixed steps of this size
   long max_steps = 100000000;         ///< adaptive steps allowed over the whole run
   int max_order = 5;                  ///< highest BDF order IDA may use, 1–5
+  std::string linear_solver = "schur";  ///< ida, arkode: Newton systems on n unknowns (schur) or 2n (full)
 };
 
 /// Work done by an integrator, reported in summary.json.
@@ -36,6 +37,8 @@ struct SolverCounters {
   long jacobian_evaluations = 0;
   long factorizations = 0;         ///< numeric LU factorizations
   long symbolic_analyses = 0;      ///< symbolic (re-)analyses of the pattern
+  long linear_solves = 0;          ///< Newton-matrix solves (ida, arkode)
+  long jacobian_reuses = 0;        ///< factorizations of a saved Jacobian for a new step size (arkode)
   long nonlinear_iterations = 0;   ///< Newton iterations, or coupling iterations (staggered)
   long failures = 0;               ///< error-test and convergence failures
   long mode_switches = 0;          ///< mode changes found (a unilateral tyre lifting off or landing)

@@ -204,6 +204,7 @@ struct CountingKlu {
   SUNLinearSolver klu;
   long setups = 0;
   long analyses = 0;
+  long solves = 0;
 };
 
 namespace {
@@ -232,6 +233,7 @@ OwnedLinearSolver make_counting_solver(CountingKlu& counts, SUNContext context) 
   ops->initialize = [](SUNLinearSolver s) { return SUNLinSolInitialize(counts_of(s).klu); };
   ops->setup = counted_setup;
   ops->solve = [](SUNLinearSolver s, SUNMatrix A, N_Vector x, N_Vector b, realtype tolerance) {
+    ++counts_of(s).solves;
     return SUNLinSolSolve(counts_of(s).klu, A, x, b, tolerance);
   };
   ops->lastflag = [](SUNLinearSolver s) { return SUNLinSolLastFlag(counts_of(s).klu); };
@@ -270,6 +272,7 @@ void NewtonMatrix::write(SUNMatrix J, std::uint64_t epoch, const Block& top_left
 
 long NewtonMatrix::factorizations() const { return counts_->setups; }
 long NewtonMatrix::symbolic_analyses() const { return counts_->analyses; }
+long NewtonMatrix::solves() const { return counts_->solves; }
 
 // ---------------------------------------------------------------------------------------------
 // State shared by the callbacks
@@ -296,15 +299,38 @@ std::string CallbackGuard::take_message() {
   return "a callback threw: " + message;
 }
 
-CallbackState::CallbackState(const SecondOrderSystem& model, SUNContext sundials_context)
-    : system(model),
-      context(sundials_context),
-      n(model.size()),
-      u(n),
-      v(n),
-      w(n),
-      r(n),
-      newton(std::make_unique<NewtonMatrix>(2 * n, sundials_context)) {}
+NewtonForm newton_form(const std::string& linear_solver) {
+  if (linear_solver == "schur") return NewtonForm::second_order;
+  if (linear_solver == "full") return NewtonForm::first_order;
+  throw std::invalid_argument(
+      fmt::format("unknown linear solver '{}' (expected schur or full)", linear_solver));
+}
+
+CallbackState::CallbackState(const SecondOrderSystem& model, SUNContext sundials_context,
+                             NewtonForm form)
+    : system(model), context(sundials_context), n(model.size()), u(n), v(n), w(n), r(n) {
+  if (form == NewtonForm::first_order)
+    newton = std::make_unique<NewtonMatrix>(2 * n, sundials_context);
+  else
+    second_order = std::make_unique<SecondOrderNewton>(model, sundials_context, guard);
+}
+
+SUNMatrix CallbackState::newton_matrix() const {
+  return newton ? newton->matrix() : second_order->matrix();
+}
+
+SUNLinearSolver CallbackState::newton_solver() const {
+  return newton ? newton->solver() : second_order->solver();
+}
+
+void CallbackState::add_linear_counters(SolverCounters& counters) const {
+  counters.factorizations = newton ? newton->factorizations() : second_order->factorizations();
+  counters.symbolic_analyses = newton ? newton->symbolic_analyses() : second_order->symbolic_analyses();
+  counters.linear_solves = newton ? newton->solves() : second_order->solves();
+  // A setup without a Jacobian evaluation refactors the saved Jacobian for a new step size
+  // (ARKStep); IDA evaluates one at every setup.
+  counters.jacobian_reuses = std::max(0L, counters.factorizations - jacobian_evaluations);
+}
 
 double CallbackState::load(double t, N_Vector y) {
   split(y, u, v);
@@ -542,8 +568,7 @@ SolverCounters total_counters(const Stepper& stepper, const CallbackState& state
   SolverCounters counters = stepper.counters();
   counters.residual_evaluations = state.residual_evaluations;
   counters.jacobian_evaluations = state.jacobian_evaluations;
-  counters.factorizations = state.newton->factorizations();
-  counters.symbolic_analyses = state.newton->symbolic_analyses();
+  state.add_linear_counters(counters);
   counters.mode_switches = state.mode_switches;
   return counters;
 }
@@ -552,7 +577,7 @@ SolverCounters total_counters(const Stepper& stepper, const CallbackState& state
 
 SolverCounters integrate_in_segments(const SecondOrderSystem& system, const Vector& u0,
                                      const Vector& v0, const std::vector<double>& output_times,
-                                     const Observer& observe, long max_steps,
+                                     const Observer& observe, long max_steps, NewtonForm form,
                                      const StepperFactory& make_stepper) {
   Stopwatch clock;
   require_valid_times(output_times);
@@ -572,7 +597,7 @@ SolverCounters integrate_in_segments(const SecondOrderSystem& system, const Vect
   if (output_times.size() == 1) return SolverCounters{.wall_s = clock.seconds()};
 
   Context context;  // outlives everything below
-  CallbackState state(system, context.get());
+  CallbackState state(system, context.get(), form);
   const std::unique_ptr<Stepper> stepper = make_stepper(state, {t0, u, v, a});
   OutputLoop loop(state, *stepper, breakpoints_inside(system, t0, t_end), t_end, max_steps);
   loop.begin(t0);

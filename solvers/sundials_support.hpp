@@ -25,6 +25,7 @@
 
 #include "model/second_order_system.hpp"
 #include "solvers/integrator.hpp"
+#include "solvers/second_order_newton.hpp"
 
 namespace monovbi::sundials_support {
 
@@ -175,6 +176,7 @@ class NewtonMatrix {
   /// Setups that began with a symbolic analysis: the first, those after a pattern change, and
   /// those after SUNDIALS reinitialised the linear solver.
   [[nodiscard]] long symbolic_analyses() const;
+  [[nodiscard]] long solves() const;
 
  private:
   OwnedMatrix matrix_;
@@ -186,6 +188,13 @@ class NewtonMatrix {
 
 // ---------------------------------------------------------------------------------------------
 // State shared by the callbacks
+
+/// How the Newton systems are solved: on the 2n first-order unknowns (SUNDIALS' KLU on the
+/// block matrix, the reference) or on the n second-order ones (SecondOrderNewton).
+enum class NewtonForm { first_order, second_order };
+
+/// IntegratorOptions::linear_solver as a NewtonForm; throws std::invalid_argument otherwise.
+NewtonForm newton_form(const std::string& linear_solver);
 
 /// The interval between two breakpoints being integrated. The model is evaluated at the
 /// one-sided limit at an end that is a breakpoint, so that a jump there is never seen from the
@@ -217,6 +226,10 @@ class CallbackGuard {
       return -1;
     }
   }
+  /// Keeps error unless an earlier one is kept, for code that must return a flag itself.
+  void keep(std::exception_ptr error) noexcept {
+    if (!pending_) pending_ = std::move(error);
+  }
   /// The message of the kept exception, or "" when there is none; clears it.
   std::string take_message();
 
@@ -225,21 +238,28 @@ class CallbackGuard {
 };
 
 /// What the callbacks of either integrator need: the system, scratch space, the segment being
-/// integrated, the Newton matrix, and the callback work done so far.
+/// integrated, the Newton matrix in one of its two forms, and the callback work done so far.
 struct CallbackState {
-  CallbackState(const SecondOrderSystem& model, SUNContext sundials_context);
+  CallbackState(const SecondOrderSystem& model, SUNContext sundials_context, NewtonForm form);
 
   const SecondOrderSystem& system;
   SUNContext context;
   Index n;
   Vector u, v, w, r;        // scratch, size n
-  SparseMatrix by_u, by_v;  // tangent blocks
+  SparseMatrix by_u, by_v;  // tangent blocks (first-order form)
   Segment segment;
-  std::unique_ptr<NewtonMatrix> newton;
   CallbackGuard guard;
+  std::unique_ptr<NewtonMatrix> newton;                // NewtonForm::first_order, else null
+  std::unique_ptr<SecondOrderNewton> second_order;     // NewtonForm::second_order, else null
   long residual_evaluations = 0;
   long jacobian_evaluations = 0;
   long mode_switches = 0;
+
+  /// The matrix and solver to attach, whichever form is in use.
+  [[nodiscard]] SUNMatrix newton_matrix() const;
+  [[nodiscard]] SUNLinearSolver newton_solver() const;
+  /// The linear-solver counters of the form in use, with SolverCounters' meanings.
+  void add_linear_counters(SolverCounters& counters) const;
 
   /// Copies y into (u, v) and returns the time at which to evaluate the model.
   double load(double t, N_Vector y);
@@ -355,7 +375,7 @@ using StepperFactory =
 /// of motion. The step budget max_steps covers the whole run. wall_s excludes the observer.
 SolverCounters integrate_in_segments(const SecondOrderSystem& system, const Vector& u0,
                                      const Vector& v0, const std::vector<double>& output_times,
-                                     const Observer& observe, long max_steps,
+                                     const Observer& observe, long max_steps, NewtonForm form,
                                      const StepperFactory& make_stepper);
 
 }  // namespace monovbi::sundials_support

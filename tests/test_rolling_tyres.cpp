@@ -124,6 +124,33 @@ TEST(RollingTyres, TangentIsTheDerivativeOfTheResidual) {
   EXPECT_LT(testing::tangent_error(system, t, u, v, a), 1e-6);
 }
 
+// tangent_blocks gives ∂r/∂u and ∂r/∂v in one pass over the contacts, on tangent()'s pattern:
+// the same pattern and values as tangent() with (0, 0, 1) and (0, 1, 0), and together with M
+// any tangent, on a curved, canted track with the rolling tyres' slip terms.
+TEST(RollingTyres, TangentBlocksAreTheTangentsDerivatives) {
+  const auto arc = std::make_shared<const Alignment>(Alignment::circular_arc(40.0, 150.0, CurveDirection::right, 0.12));
+  const CoupledSystem system = one_car(bridge_on(arc), false);
+  const Index n = system.size();
+  const Vector u = Vector::Zero(n), v = Vector::Zero(n);
+  for (double t : {1.7, 0.4}) {
+    SparseMatrix by_u, by_v, K, C, G;
+    system.tangent_blocks(t, u, v, by_u, by_v);
+    system.tangent(t, u, v, {.stiffness = 1.0}, K);
+    system.tangent(t, u, v, {.damping = 1.0}, C);
+    system.tangent(t, u, v, {.mass = 4e6, .damping = 2e3, .stiffness = 1.0}, G);
+    ASSERT_EQ(by_u.nonZeros(), K.nonZeros());
+    ASSERT_EQ(by_v.nonZeros(), K.nonZeros());
+    EXPECT_TRUE(std::equal(by_u.innerIndexPtr(), by_u.innerIndexPtr() + by_u.nonZeros(), by_v.innerIndexPtr()));
+    EXPECT_EQ((by_u - K).norm(), 0.0) << "t = " << t;
+    EXPECT_EQ((by_v - C).norm(), 0.0) << "t = " << t;
+    SparseMatrix mass(n, n);
+    mass.setIdentity();
+    mass = mass * system.mass_diagonal().asDiagonal();
+    const SparseMatrix combined = 4e6 * mass + 2e3 * by_v + by_u;
+    EXPECT_LT((combined - G).norm(), 1e-13 * G.norm()) << "t = " << t;
+  }
+}
+
 // The state-free part of the equations is computed once per time and reused (a cache keyed
 // on t), and the tangent's pattern once per set of elements under the tyres: evaluations
 // interleaved over several times give bit for bit what a fresh system gives at each time, on

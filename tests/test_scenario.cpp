@@ -103,6 +103,9 @@ TEST_F(ScenarioFile, UnknownSolverIsNamed) {
   text.replace(text.find("name = \"newmark\""), 16, "name = \"rk4\"");
   expect_error(text, {"solver.name", "\"rk4\"", "unknown solver"});
 }
+TEST_F(ScenarioFile, UnknownLinearSolverIsNamed) {
+  expect_error(kValid + "", {"solver.linear_solver", "\"lu\"", "unknown linear solver"}, {{"solver.linear_solver", "\"lu\""}});
+}
 TEST_F(ScenarioFile, TooFewElementsIsNamed) { expect_error(with("elements_per_span", "elements_per_span = 1"), {"bridge.elements_per_span", "1"}); }
 TEST_F(ScenarioFile, BothSpeedsAreRejected) { expect_error(kValid + "", {"vehicle.speed"}, {{"vehicle.speed", "3.0"}}); }
 TEST_F(ScenarioFile, SyntaxErrorGivesLine) { expect_error("[bridge\nspans = 1", {":1:"}); }

@@ -14,6 +14,8 @@
 #include <unsupported/Eigen/MatrixFunctions>
 
 #include "solvers/integrator.hpp"
+#include "solvers/second_order_newton.hpp"
+#include "solvers/sundials_support.hpp"
 #include "tests/support/two_mass_chain.hpp"
 
 namespace monovbi {
@@ -461,6 +463,193 @@ TEST(PatternChange, BetweenBreakpointsTheIntegratorsAgree) {
   EXPECT_LT(difference, 1e-6);
   EXPECT_GE(ida_counters.symbolic_analyses, 3);
   EXPECT_GE(arkode_counters.symbolic_analyses, 3);
+}
+
+// ---------------------------------------------------------------------------------------------
+// The Newton systems on n unknowns (solvers/second_order_newton.hpp)
+
+/// M, K and C given as dense matrices (K and C not symmetric), every entry stored.
+class DenseSystem final : public SecondOrderSystem {
+ public:
+  DenseSystem() {
+    mass_ << 2.0, 1.0, 3.0;
+    K_ << 400, -150, 20, -140, 260, -90, 10, -95, 310;
+    C_ << 0.8, -0.3, 0.1, -0.2, 0.5, -0.15, 0.05, -0.1, 0.6;
+  }
+  Index size() const override { return 3; }
+  const Vector& mass_diagonal() const override { return mass_; }
+  void residual(double, const Vector& u, const Vector& v, const Vector& a, Vector& r) const override {
+    r = mass_.cwiseProduct(a) + C_ * v + K_ * u;
+  }
+  void tangent(double, const Vector&, const Vector&, TangentCoefficients c, SparseMatrix& G) const override {
+    const Eigen::Matrix3d dense = c.mass * Eigen::Matrix3d(mass_.asDiagonal()) + c.damping * C_ + c.stiffness * K_;
+    std::vector<Triplet> entries;
+    for (Index j = 0; j < 3; ++j)
+      for (Index i = 0; i < 3; ++i) entries.emplace_back(i, j, dense(i, j));
+    G.resize(3, 3);
+    G.setFromTriplets(entries.begin(), entries.end());
+    G.makeCompressed();
+  }
+  std::uint64_t pattern_epoch(double) const override { return 7; }
+  std::vector<double> breakpoints(double, double) const override { return {}; }
+  std::span<const Subsystem> subsystems() const override { return parts_; }
+  void subsystem_tangent(std::size_t, TangentCoefficients c, SparseMatrix& G) const override { tangent(0, {}, {}, c, G); }
+  void interaction_forces(double, const Vector&, const Vector&, Vector& F) const override { F.resize(0); }
+  std::string unknown_name(Index i) const override { return "u" + std::to_string(i); }
+
+  /// [[a I, b I], [L⁻¹ k K, L⁻¹ (c C + m M)]] as a dense 6×6 matrix, built here independently.
+  Eigen::MatrixXd first_order(const sundials_support::BlockForm& f) const {
+    const Eigen::Matrix3d M = mass_.asDiagonal(), I = Eigen::Matrix3d::Identity();
+    const Eigen::Matrix3d L_inverse = f.rows == sundials_support::BlockForm::RowScale::mass ? Eigen::Matrix3d(mass_.cwiseInverse().asDiagonal()) : I;
+    Eigen::MatrixXd A(6, 6);
+    A << f.a * I, f.b * I, L_inverse * (f.k * K_), L_inverse * (f.c * C_ + f.m * M);
+    return A;
+  }
+
+ private:
+  Vector mass_ = Vector(3);
+  Eigen::Matrix3d K_, C_;
+  std::array<Subsystem, 1> parts_{Subsystem{"all", 0, 3}};
+};
+
+/// Solves A x = b with the SecondOrderNewton's solver; returns x.
+Vector newton_solve(sundials_support::SecondOrderNewton& newton, SUNMatrix A, const Vector& b, SUNContext context) {
+  using namespace sundials_support;
+  const OwnedVector x = make_vector(6, context), rhs = make_vector(6, context);
+  view(rhs.get()) = b;
+  EXPECT_EQ(SUNLinSolSetup(newton.solver(), A), 0);
+  EXPECT_EQ(SUNLinSolSolve(newton.solver(), A, x.get(), rhs.get(), 0.0), 0);
+  return view(x.get());
+}
+
+// Exact solution: the dense first-order Newton matrices of IDA (∂F/∂y + cj ∂F/∂y') and ARKStep
+// (I − γJ, formed by SUNDIALS' own SUNMatClone, SUNMatCopy and SUNMatScaleAddI, as ARKStep
+// does with its saved Jacobian), solved densely; the Schur-complement solve on n unknowns must
+// give the same x to round-off (1e-12 relative), and its matrix–vector product the same A x.
+TEST(SecondOrderNewton, SolvesTheFirstOrderNewtonSystemsOfIdaAndArkode) {
+  using namespace sundials_support;
+  const DenseSystem system;
+  Context context;
+  CallbackGuard guard;
+  SecondOrderNewton newton(system, context.get(), guard);
+  const Vector u = Vector::Zero(3), v = Vector::Zero(3);
+  Vector b(6);
+  b << 0.3, -1.2, 0.7, 5.0, -2.0, 1.5;
+
+  const double cj = 850.0;
+  newton.write(newton.matrix(), 0.0, u, v, BlockForm::ida(cj));
+  Vector expected = system.first_order(BlockForm::ida(cj)).partialPivLu().solve(b);
+  Vector x = newton_solve(newton, newton.matrix(), b, context.get());
+  EXPECT_LT((x - expected).norm(), 1e-12 * expected.norm()) << x.transpose() << "\n" << expected.transpose();
+
+  newton.write(newton.matrix(), 0.0, u, v, BlockForm::arkode_jacobian());
+  SUNMatrix saved = SUNMatClone(newton.matrix());
+  ASSERT_NE(saved, nullptr);
+  ASSERT_EQ(SUNMatCopy(newton.matrix(), saved), 0);
+  const double gamma = 2.5e-3;
+  ASSERT_EQ(SUNMatScaleAddI(-gamma, newton.matrix()), 0);
+  const Eigen::MatrixXd A = Eigen::MatrixXd::Identity(6, 6) - gamma * system.first_order(BlockForm::arkode_jacobian());
+  expected = A.partialPivLu().solve(b);
+  x = newton_solve(newton, newton.matrix(), b, context.get());
+  EXPECT_LT((x - expected).norm(), 1e-12 * expected.norm()) << x.transpose() << "\n" << expected.transpose();
+  const OwnedVector x_vector = make_vector(6, context.get()), product = make_vector(6, context.get());
+  view(x_vector.get()) = x;
+  ASSERT_EQ(SUNMatMatvec(newton.matrix(), x_vector.get(), product.get()), 0);
+  EXPECT_LT((view(product.get()) - b).norm(), 1e-12 * b.norm());
+
+  // The saved Jacobian serves another γ without a new tangent (ARKStep's reuse).
+  ASSERT_EQ(SUNMatCopy(saved, newton.matrix()), 0);
+  ASSERT_EQ(SUNMatScaleAddI(-2 * gamma, newton.matrix()), 0);
+  expected = (Eigen::MatrixXd::Identity(6, 6) - 2 * gamma * system.first_order(BlockForm::arkode_jacobian())).partialPivLu().solve(b);
+  x = newton_solve(newton, newton.matrix(), b, context.get());
+  EXPECT_LT((x - expected).norm(), 1e-12 * expected.norm());
+  EXPECT_EQ(newton.factorizations(), 3);
+  EXPECT_EQ(newton.symbolic_analyses(), 1);  // one pattern epoch throughout
+  EXPECT_EQ(newton.solves(), 3);
+
+  // A matrix copied before the last tangent evaluation refers to blocks that are gone: refused.
+  newton.write(newton.matrix(), 0.0, u, v, BlockForm::arkode_jacobian());
+  EXPECT_LT(SUNLinSolSetup(newton.solver(), saved), 0);
+  const std::string message = guard.take_message();
+  EXPECT_NE(message.find("older tangent"), std::string::npos) << message;
+  SUNMatDestroy(saved);
+}
+
+IntegratorOptions with_linear_solver(IntegratorOptions options, const std::string& linear_solver) {
+  options.linear_solver = linear_solver;
+  return options;
+}
+
+class SecondOrderNewtonRuns : public ::testing::TestWithParam<std::string> {};
+
+// Exact solution: TwoMassChain::exact, and the first-order (2n) KLU solve as the reference.
+// The Newton systems solved on n unknowns must give the same history as on 2n to well within
+// the tolerance (both converge to the same discrete solution; the Newton iterates differ by
+// round-off), with the same errors against the exact solution; the counters must be
+// consistent: one analysis, solves at least one per Newton iteration, and for IDA a
+// Jacobian at every factorization.
+TEST_P(SecondOrderNewtonRuns, SameHistoryAsTheFirstOrderSolve) {
+  const TwoMassChain chain;
+  const std::vector<double> times = uniform_times(2.0, 200);
+  SolverCounters schur, full;
+  const IntegratorOptions options = adaptive(GetParam(), 1e-8);
+  const History reduced = integrate(with_linear_solver(options, "schur"), chain, chain_u0(), chain_v0(), times, &schur);
+  const History reference = integrate(with_linear_solver(options, "full"), chain, chain_u0(), chain_v0(), times, &full);
+  const double difference = relative_difference(reduced.u, reference.u);
+  const std::vector<Vector> exact = exact_chain_displacements(chain, reference);
+  const double error_schur = relative_difference(reduced.u, exact), error_full = relative_difference(reference.u, exact);
+  std::printf("%s rtol 1e-8: schur vs full %.3e; errors %.3e and %.3e; steps %ld and %ld\n", GetParam().c_str(),
+              difference, error_schur, error_full, schur.steps, full.steps);
+  EXPECT_LT(difference, 1e-9);
+  EXPECT_LT(std::abs(error_schur - error_full), 0.1 * error_full);
+  EXPECT_EQ(schur.symbolic_analyses, 1);
+  EXPECT_GE(schur.linear_solves, schur.nonlinear_iterations);
+  EXPECT_EQ(schur.jacobian_reuses, schur.factorizations - schur.jacobian_evaluations);
+  if (GetParam() == "ida") EXPECT_EQ(schur.jacobian_reuses, 0);
+}
+
+// Exact solution: SwitchingChain::exact across its breakpoint, where the pattern changes.
+// On n unknowns KLU keeps its analysis across the restart: exactly one analysis per pattern (2),
+// where the first-order solve analyses again at every restart as well.
+TEST_P(SecondOrderNewtonRuns, AnalysesOncePerPatternAcrossRestarts) {
+  const SwitchingChain chain(SwitchingChain::Mode::jump);
+  const std::vector<double> times = uniform_times(2.0, 200);
+  SolverCounters schur, full;
+  const History reduced = integrate(with_linear_solver(tight(GetParam()), "schur"), chain, switching_u0(), switching_v0(), times, &schur);
+  const History reference = integrate(with_linear_solver(tight(GetParam()), "full"), chain, switching_u0(), switching_v0(), times, &full);
+  std::vector<Vector> exact;
+  for (double t : times) {
+    Vector u, v;
+    chain.exact(t, switching_u0(), switching_v0(), u, v);
+    exact.push_back(u);
+  }
+  EXPECT_LT(relative_difference(reduced.u, exact), 1e-6);
+  EXPECT_LT(relative_difference(reduced.u, reference.u), 1e-8);
+  EXPECT_EQ(schur.symbolic_analyses, 2);
+  EXPECT_GE(full.symbolic_analyses, 2);
+}
+
+// Exact solution: none needed; ARKStep reuses its saved Jacobian for new step sizes, and the
+// counter says how often: on the chain at rtol 1e-6 it must have refactored without a new
+// Jacobian at least once.
+TEST(SecondOrderNewtonRuns, ArkodeReusesItsJacobianAndCountsIt) {
+  const TwoMassChain chain;
+  SolverCounters c;
+  integrate(adaptive("arkode", 1e-6), chain, chain_u0(), chain_v0(), uniform_times(2.0, 200), &c);
+  std::printf("arkode: %ld factorizations, %ld Jacobians, %ld reuses, %ld solves\n", c.factorizations,
+              c.jacobian_evaluations, c.jacobian_reuses, c.linear_solves);
+  EXPECT_GT(c.jacobian_reuses, 0);
+  EXPECT_EQ(c.jacobian_reuses, c.factorizations - c.jacobian_evaluations);
+}
+
+INSTANTIATE_TEST_SUITE_P(IdaAndArkode, SecondOrderNewtonRuns, ::testing::Values("ida", "arkode"),
+                         [](const auto& test) { return test.param; });
+
+TEST(SecondOrderNewtonRuns, UnknownLinearSolverIsRefused) {
+  IntegratorOptions options;
+  options.name = "ida";
+  options.linear_solver = "lu";
+  EXPECT_THROW(make_integrator(options), std::invalid_argument);
 }
 
 }  // namespace
