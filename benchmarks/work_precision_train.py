@@ -58,6 +58,10 @@ T_EXIT = 8.4096  # s: the last tyre leaves the 60 m bridge (train 59.0 m at 13.8
 
 def settings(args):
     dts, rtols = (DT_QUICK, RTOL_QUICK) if args.quick else (DT_FULL, RTOL_FULL)
+    if args.dts:
+        dts = [float(x) for x in args.dts.split(",")]
+    if args.rtols:
+        rtols = [float(x) for x in args.rtols.split(",")]
     out = []
     for tol in (1e-4, 1e-8):
         for dt in dts:
@@ -76,6 +80,11 @@ def settings(args):
         for rtol in rtols:
             out.append(dict(method=f"arkode {table.split('_')[0]}", sweep="rtol", value=rtol,
                             sets=["solver.name=arkode", f'solver.table="ARKODE_{table}"'] + tolerances(rtol, args)))
+    if args.methods:
+        wanted = [m.strip() for m in args.methods.split(",")]
+        out = [s for s in out if any(s["method"] == m for m in wanted)]
+    for s in out:
+        s["sets"] += args.extra_set
     return out
 
 
@@ -207,6 +216,12 @@ def main():
     parser.add_argument("--ref-rtol", type=float, default=1e-9)
     parser.add_argument("--run-timeout", type=float, default=900)
     parser.add_argument("--quick", action="store_true")
+    parser.add_argument("--methods", default=None,
+                        help="comma-separated subset of the methods, named as in the table (e.g. 'ida,newmark-staggered E=1e-4')")
+    parser.add_argument("--dts", default=None, help="comma-separated fixed steps, s (instead of the sweep's)")
+    parser.add_argument("--rtols", default=None, help="comma-separated relative tolerances (instead of the sweep's)")
+    parser.add_argument("--extra-set", action="append", default=[],
+                        help="a further --set KEY=VALUE for every swept run (not the references), e.g. solver.linear_solver=full")
     args = parser.parse_args()
     if args.quick:
         args.ref_rtol = 1e-7

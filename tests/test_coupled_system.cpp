@@ -3,6 +3,7 @@
 // balance between the bridge and the vehicle.
 
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 
 #include <Eigen/SparseLU>
@@ -74,6 +75,31 @@ TEST(CoupledSystem, BreakpointsAreSpanCrossings) {
   ASSERT_EQ(times.size(), 2u);  // t = 2.5 (span 1 → 2) and 4.5 (leaves); t = 0 is excluded
   EXPECT_DOUBLE_EQ(times[0], 2.5);
   EXPECT_DOUBLE_EQ(times[1], 4.5);
+}
+
+// Why the adaptive integrators restart at span crossings rather than step through them with
+// their history: the contact's damper sees the convective rate v·w'(s), and the slope w' of
+// two simply supported spans differs at their joint, so the force itself jumps there (by
+// c·v·Δw', independent of how close to the joint it is read). Without the damper the force
+// is continuous (a kink only). Read at the joint t = 2.5 s ± δ with the bridge deflected.
+TEST(CoupledSystem, ForceJumpsAtASpanJointWhenTheTyreIsDamped) {
+  const double speed = 10.0;
+  const auto jump = [&](double damping, double delta) {
+    const CoupledSystem system(two_span_bridge(), make_sprung_mass(5750, 1.595e6, damping, speed));
+    const Index n = system.size();
+    const Vector u = random_vector(n, 5), v = Vector::Zero(n);
+    Vector before, after;
+    system.interaction_forces(2.5 - delta, u, v, before);
+    system.interaction_forces(2.5 + delta, u, v, after);
+    return std::abs(after[0] - before[0]);
+  };
+  const double damped_far = jump(2e4, 1e-5), damped_near = jump(2e4, 1e-8);
+  const double undamped_far = jump(0.0, 1e-5), undamped_near = jump(0.0, 1e-8);
+  std::printf("force change across the joint: damped %.4e N (δ = 1e-5 s), %.4e N (1e-8 s); "
+              "undamped %.3e N, %.3e N\n", damped_far, damped_near, undamped_far, undamped_near);
+  EXPECT_GT(damped_near, 1.0);                                  // N: a jump
+  EXPECT_NEAR(damped_near, damped_far, 1e-2 * damped_far);      // that does not shrink with δ
+  EXPECT_LT(undamped_near, 1e-2 * undamped_far);                // continuous: shrinks with δ
 }
 
 // Newton's third law through the residual: with the bridge displaced under the contact,
