@@ -193,7 +193,10 @@ int modes_command(const ModesArguments& args) {
   const Scenario scenario = load_scenario(args.scenario, overrides_from(args.sets, ""));
   if (args.count < 1) throw ScenarioError(fmt::format("--count {}: must be at least 1", args.count));
   if (args.vehicle) return vehicle_modes_command(args, scenario);
-  const Bridge bridge(scenario.bridge);
+  // The modes are undamped: no Rayleigh fit, which on a long viaduct needs hundreds of modes.
+  BridgeSpec undamped = scenario.bridge;
+  undamped.damping_ratio = 0.0;
+  const Bridge bridge(undamped);
   const std::vector<Mode> modes = modal_analysis(bridge, args.count);
 
   fmt::print("{:>5}{:>14}  {:<10}{:>10}{:>10}{:>10}{:>10}{:>10}\n", "mode", "frequency_hz", "kind", "vertical",
@@ -299,6 +302,9 @@ int main(int argc, char** argv) {
     if (*sweep) return sweep_command(sweep_args);
     if (*validate) return validate_command(validate_args, MONOVBI_SOURCE_DIR);
   } catch (const ScenarioError& e) {
+    fmt::print(std::cerr, "error: {}\n", e.what());
+    return kBadInput;
+  } catch (const ModeLimitError& e) {  // a limit of the modal analysis: the input asks too much
     fmt::print(std::cerr, "error: {}\n", e.what());
     return kBadInput;
   } catch (const SolverError& e) {

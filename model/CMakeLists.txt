@@ -9,6 +9,6 @@ add_library(monovbi_model
   irregularity.cpp
   coupled_system.cpp
 )
-target_include_directories(monovbi_model PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(monovbi_model PUBLIC ${PROJECT_SOURCE_DIR} PRIVATE ${SPECTRA_INCLUDE_DIR})
 target_link_libraries(monovbi_model PUBLIC Eigen3::Eigen PRIVATE fmt::fmt)
 target_compile_options(monovbi_model PRIVATE ${MONOVBI_WARNINGS})

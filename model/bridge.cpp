@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <optional>
 #include <stdexcept>
 
 #include <fmt/format.h>
@@ -247,18 +248,40 @@ void Bridge::assemble() {
   mass_ = T.transpose().cwiseAbs2() * full_mass;
 }
 
+namespace {
+
+// The Rayleigh fit's search: the lowest 24 modes, then 48, 96, ... up to this many.
+constexpr int kFirstFitModes = 24;
+constexpr int kMaxFitModes = 768;
+
+// The first vertical and first lateral girder modes (Hz). Below them a long viaduct has a
+// pier mode or two per pier and more lateral ones, so the search widens until it meets both.
+std::array<double, 2> first_girder_frequencies(const Bridge& bridge) {
+  LowestModes lowest(bridge);
+  for (int count = kFirstFitModes;; count = std::min(2 * count, kMaxFitModes)) {
+    const std::vector<Mode> modes = lowest.lowest(count);
+    auto first_of = [&](ModeKind kind) -> std::optional<double> {
+      for (const Mode& mode : modes)
+        if (mode.kind == kind) return mode.frequency_hz;
+      return std::nullopt;
+    };
+    const auto vertical = first_of(ModeKind::vertical), lateral = first_of(ModeKind::lateral);
+    if (vertical && lateral) return {*vertical, *lateral};
+    if (count == kMaxFitModes || std::ssize(modes) < count)
+      throw ModeLimitError(fmt::format(
+          "Rayleigh damping: no {} girder mode among the lowest {} modes (the search's limit); "
+          "set bridge.damping.frequencies = [f_vertical, f_lateral] in Hz",
+          to_string(vertical ? ModeKind::lateral : ModeKind::vertical), modes.size()));
+  }
+}
+
+}  // namespace
+
 void Bridge::fit_rayleigh(const BridgeSpec& spec) {
   if (spec.damping_frequencies) {
     damping_hz_ = *spec.damping_frequencies;
   } else if (spec.damping_ratio > 0.0) {
-    const auto modes = modal_analysis(*this, 24);
-    auto first_of = [&](ModeKind kind) {
-      for (const Mode& mode : modes)
-        if (mode.kind == kind) return mode.frequency_hz;
-      throw std::runtime_error("Rayleigh damping: no " + std::string(to_string(kind)) +
-                               " mode among the lowest modes; give bridge.damping.frequencies");
-    };
-    damping_hz_ = {first_of(ModeKind::vertical), first_of(ModeKind::lateral)};
+    damping_hz_ = first_girder_frequencies(*this);
   }
   if (spec.damping_ratio > 0.0) {
     constexpr double two_pi = 2 * std::numbers::pi;

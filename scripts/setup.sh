@@ -5,7 +5,7 @@ set -euo pipefail
 
 packages=(
   build-essential cmake ninja-build
-  libsundials-dev libsuitesparse-dev libeigen3-dev libfmt-dev
+  libsundials-dev libsuitesparse-dev libeigen3-dev libspectra-dev libfmt-dev
   libtomlplusplus-dev libcli11-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   python3-matplotlib python3-numpy
