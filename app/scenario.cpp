@@ -325,6 +325,10 @@ void read_solver(KeyReader& keys, IntegratorOptions& solver) {
   };
   positive_or("solver.dt", solver.dt, "s");
   positive_or("solver.rtol", solver.rtol, "1");
+  // Absolute tolerances not given follow rtol as in the work–precision studies
+  // (docs/integrators.md): the train's car bodies move by ~0.1 mm and ~1 mm/s.
+  solver.atol = std::max(kAtolPerRtol * solver.rtol, kAtolFloor);
+  solver.atol_velocity = std::max(kAtolVelocityPerRtol * solver.rtol, kAtolVelocityFloor);
   positive_or("solver.atol", solver.atol, "m or rad");
   positive_or("solver.atol_velocity", solver.atol_velocity, "m/s or rad/s");
   positive_or("solver.coupling_tolerance", solver.coupling_tolerance, "1");

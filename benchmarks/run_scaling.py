@@ -86,6 +86,12 @@ def run_once(args, point, frequencies, out):
         "bridge.damping.frequencies": f"[{frequencies[0]!r}, {frequencies[1]!r}]",
         "irregularity.components": str(args.components),
         "solver.name": solver,
+        # The settings the published sweep ran at (the integrators' defaults until 2026-12-16),
+        # pinned so that a rerun measures the same work whatever the defaults are now.
+        "solver.dt": "1e-4",
+        "solver.rtol": "1e-6",
+        "solver.atol": "1e-10",
+        "solver.atol_velocity": "1e-8",
     }
     command = ["/usr/bin/time", "-v", str(args.binary), "run", str(args.scenario), "--quiet", "--out", str(out)]
     for key, value in sets.items():

@@ -15,7 +15,7 @@ namespace monovbi {
 struct IntegratorOptions {
   std::string name = "newmark";       ///< newmark-staggered | newmark | generalized-alpha | ida | arkode
   double dt = 1e-4;                   ///< s, fixed step of the Newmark family (shortened to divide the output interval)
-  double rtol = 1e-6;                 ///< relative tolerance of ida and arkode
+  double rtol = 1e-4;                 ///< relative tolerance of ida and arkode
   double atol = 1e-10;                ///< m or rad, absolute tolerance on displacements (ida, arkode)
   double atol_velocity = 1e-8;        ///< m/s or rad/s, absolute tolerance on velocities (ida, arkode)
   double coupling_tolerance = 1e-4;   ///< relative change ending the staggered iteration (paper: 0.01 %)
@@ -29,6 +29,12 @@ struct IntegratorOptions {
   int max_order = 5;                  ///< highest BDF order IDA may use, 1–5
   std::string linear_solver = "schur";  ///< ida, arkode: Newton systems on n unknowns (schur) or 2n (full)
 };
+
+/// The absolute tolerances a scenario gets when it gives only rtol: atol = max(kAtolPerRtol·rtol,
+/// kAtolFloor) m and atol_velocity = max(kAtolVelocityPerRtol·rtol, kAtolVelocityFloor) m/s, the
+/// scaling of the work–precision studies; at the default rtol they are the defaults above.
+inline constexpr double kAtolPerRtol = 1e-6, kAtolFloor = 1e-12;
+inline constexpr double kAtolVelocityPerRtol = 1e-4, kAtolVelocityFloor = 1e-10;
 
 /// Work done by an integrator, reported in summary.json.
 struct SolverCounters {

@@ -103,6 +103,22 @@ TEST_F(ScenarioFile, UnknownSolverIsNamed) {
   text.replace(text.find("name = \"newmark\""), 16, "name = \"rk4\"");
   expect_error(text, {"solver.name", "\"rk4\"", "unknown solver"});
 }
+// The adaptive integrators' absolute tolerances follow rtol unless given (docs/integrators.md).
+TEST_F(ScenarioFile, AbsoluteTolerancesFollowRtolUnlessGiven) {
+  const Scenario defaults = load_scenario(write(kValid));
+  EXPECT_DOUBLE_EQ(defaults.solver.rtol, 1e-4);
+  EXPECT_DOUBLE_EQ(defaults.solver.atol, 1e-10);
+  EXPECT_DOUBLE_EQ(defaults.solver.atol_velocity, 1e-8);
+  const Scenario coarse = load_scenario(write(kValid), {parse_override("solver.rtol=1e-3")});
+  EXPECT_DOUBLE_EQ(coarse.solver.atol, 1e-9);
+  EXPECT_DOUBLE_EQ(coarse.solver.atol_velocity, 1e-7);
+  const Scenario tight = load_scenario(write(kValid), {parse_override("solver.rtol=1e-9")});
+  EXPECT_DOUBLE_EQ(tight.solver.atol, 1e-12);  // the floors
+  EXPECT_DOUBLE_EQ(tight.solver.atol_velocity, 1e-10);
+  const Scenario given = load_scenario(write(kValid), {parse_override("solver.rtol=1e-3"), parse_override("solver.atol=1e-7")});
+  EXPECT_DOUBLE_EQ(given.solver.atol, 1e-7);
+  EXPECT_DOUBLE_EQ(given.solver.atol_velocity, 1e-7);
+}
 TEST_F(ScenarioFile, UnknownLinearSolverIsNamed) {
   expect_error(kValid + "", {"solver.linear_solver", "\"lu\"", "unknown linear solver"}, {{"solver.linear_solver", "\"lu\""}});
 }
