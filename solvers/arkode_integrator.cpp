@@ -130,6 +130,8 @@ class ArkodeStepper final : public SundialsStepper {
       check(ARKStepSetNoInactiveRootWarn(memory()), "ARKStepSetNoInactiveRootWarn");
     }
     keep_newton_test_honest();
+    predict_stages_from_the_interpolant();
+    refactor_when_gamma_moves();
     if (options.fixed_step > 0.0) use_fixed_step(options.fixed_step);
   }
 
@@ -188,6 +190,26 @@ class ArkodeStepper final : public SundialsStepper {
   /// between setups, so a stage is accepted only when its own last update is small.
   void keep_newton_test_honest() {
     check(ARKStepSetNonlinCRDown(memory(), 1.0), "ARKStepSetNonlinCRDown");
+  }
+
+  /// Each stage's Newton iteration starts from the dense output of the last step extrapolated
+  /// to the stage time (ARKStep's "maximum order" predictor) instead of the last solution. On
+  /// this nearly linear system a good guess is most of the solve: on jiaoxin.toml at rtol 1e-4
+  /// it cut the residual evaluations by 18 % (93 800 → 77 400) at the same steps. After a
+  /// restart, with no history, ARKStep falls back to the last solution.
+  void predict_stages_from_the_interpolant() {
+    check(ARKStepSetPredictorMethod(memory(), 1), "ARKStepSetPredictorMethod");
+  }
+
+  /// ARKStep sets up its Newton matrix afresh when γ = h·a_ii has moved by more than this
+  /// fraction since the last setup (SUNDIALS' default 0.2). A Newton matrix for a γ that is off
+  /// by δ converges at a rate of about δ per iteration, and the honest test above needs the
+  /// last update below a tenth of the tolerance within three iterations: at 20 % that failed
+  /// 634 times on jiaoxin.toml at rtol 1e-4, each failure costing a new Jacobian and the stage
+  /// again. With the Schur solver a setup for a new γ reuses the saved Jacobian and is one
+  /// refactorization of S, so at 5 % the failures all but vanish (9) for cheap setups.
+  void refactor_when_gamma_moves() {
+    check(ARKStepSetDeltaGammaMax(memory(), 0.05), "ARKStepSetDeltaGammaMax");
   }
 
   /// With a fixed step no error test checks the stages, so the Newton iteration must solve
