@@ -277,6 +277,21 @@ void CoupledSystem::residual(double t, const Vector& u, const Vector& v, const V
   r.noalias() = mass_.cwiseProduct(a);
   r.noalias() += damping_ * v;
   r.noalias() += stiffness_ * u;
+  add_interaction_terms(t, u, v, r);
+}
+
+void CoupledSystem::subsystem_residual(std::size_t s, double t, const Vector& u, const Vector& v,
+                                       const Vector& a, Vector& r) const {
+  const Subsystem& part = subsystems_.at(s);
+  const Index b = part.begin, n = part.size();
+  // The other blocks' columns add nothing to these rows: skipping them changes no sum.
+  r.noalias() = mass_.cwiseProduct(a);
+  r.noalias() += damping_.middleCols(b, n) * v.segment(b, n);
+  r.noalias() += stiffness_.middleCols(b, n) * u.segment(b, n);
+  add_interaction_terms(t, u, v, r);
+}
+
+void CoupledSystem::add_interaction_terms(double t, const Vector& u, const Vector& v, Vector& r) const {
   const Index v0 = vehicle_begin();
   const Kinematics& now = kinematics(t);
   for (std::size_t k = 0; k < vehicle_.contacts.size(); ++k) {

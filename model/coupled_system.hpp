@@ -34,6 +34,10 @@ class CoupledSystem final : public SecondOrderSystem {
   const Vector& mass_diagonal() const override { return mass_; }
   void residual(double t, const Vector& u, const Vector& v, const Vector& a,
                 Vector& r) const override;
+  /// The structural products over subsystem s's block only (M, C and K are block diagonal),
+  /// then every contact as in residual(): the same sums in the same order on those rows.
+  void subsystem_residual(std::size_t s, double t, const Vector& u, const Vector& v, const Vector& a,
+                          Vector& r) const override;
   void tangent(double t, const Vector& u, const Vector& v, TangentCoefficients c,
                SparseMatrix& G) const override;
   /// One pass over the contacts for both blocks.
@@ -154,6 +158,8 @@ class CoupledSystem final : public SecondOrderSystem {
   /// G = c.mass·M + c.damping·∂r/∂v + c.stiffness·∂r/∂u from the terms last generated.
   void assemble_tangent(TangentCoefficients c, SparseMatrix& G) const;
   void rebuild_tangent_pattern(const std::vector<CouplingTerm>& terms) const;
+  /// r += the contacts' forces, the rolling tyres' slip forces and the curve terms (r = … − f).
+  void add_interaction_terms(double t, const Vector& u, const Vector& v, Vector& r) const;
   /// The most unknowns one contact couples: its bridge row and its vehicle weights (a
   /// monorail tyre has at most 5, its bogie's degrees of freedom).
   static constexpr std::size_t kMaxContactSupport = AxisInterpolation::kMaxTerms + 16;

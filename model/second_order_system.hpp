@@ -78,6 +78,16 @@ class SecondOrderSystem {
   /// Partition of the unknowns for staggered schemes, in order, covering [0, size()).
   [[nodiscard]] virtual std::span<const Subsystem> subsystems() const = 0;
 
+  /// The residual's rows of subsystem s, r.segment(begin, size()); the other entries of r
+  /// (which must already have size()) are left unspecified. A staggered scheme solving for one
+  /// subsystem needs no more, and a system may skip the work of the others' rows. The default
+  /// computes them all.
+  virtual void subsystem_residual(std::size_t s, double t, const Vector& u, const Vector& v,
+                                  const Vector& a, Vector& r) const {
+    (void)s;
+    residual(t, u, v, a, r);
+  }
+
   /// A constant approximation of subsystem s's diagonal block of the tangent: its own
   /// structural matrices, without the moving coupling. A staggered scheme factors it once
   /// per step size; the residual still carries the full coupling, so the iteration

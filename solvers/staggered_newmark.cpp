@@ -100,7 +100,7 @@ class StaggeredNewmark final : public newmark::FixedStepIntegrator {
       for (std::size_t s = 0; s < blocks_.size(); ++s) {
         Block& block = blocks_[s];
         const Index begin = block.part.begin, count = block.part.size();
-        system.residual(t_next, u_next_, v_next_, a_next_, r_);
+        system.subsystem_residual(s, t_next, u_next_, v_next_, a_next_, r_);
         ++counters.residual_evaluations;
         block.correction = -r_.segment(begin, count);
         block.solver.solve(block.correction);

@@ -151,6 +151,27 @@ TEST(RollingTyres, TangentBlocksAreTheTangentsDerivatives) {
   }
 }
 
+// subsystem_residual computes the structural products over one subsystem's block only: on
+// that subsystem's rows it equals residual() bit for bit (the same sums in the same order).
+TEST(RollingTyres, SubsystemResidualIsTheResidualsRows) {
+  const auto arc = std::make_shared<const Alignment>(Alignment::circular_arc(40.0, 150.0, CurveDirection::right, 0.12));
+  const CoupledSystem system = one_car(bridge_on(arc), false);
+  const Index n = system.size();
+  std::srand(5);
+  const Vector u = Vector::Random(n) * 1e-3, v = Vector::Random(n) * 1e-3, a = Vector::Random(n);
+  ASSERT_EQ(system.subsystems().size(), 2u);
+  for (double t : {0.4, 1.7}) {
+    Vector full(n), part(n);
+    system.residual(t, u, v, a, full);
+    for (std::size_t s = 0; s < 2; ++s) {
+      const Subsystem& sub = system.subsystems()[s];
+      system.subsystem_residual(s, t, u, v, a, part);
+      EXPECT_EQ(Vector(part.segment(sub.begin, sub.size())), Vector(full.segment(sub.begin, sub.size())))
+          << sub.name << " at t = " << t;
+    }
+  }
+}
+
 // The state-free part of the equations is computed once per time and reused (a cache keyed
 // on t), and the tangent's pattern once per set of elements under the tyres: evaluations
 // interleaved over several times give bit for bit what a fresh system gives at each time, on
