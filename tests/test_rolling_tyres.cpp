@@ -27,6 +27,11 @@ std::shared_ptr<const Bridge> bridge_on(std::shared_ptr<const Alignment> alignme
   return std::make_shared<const Bridge>(spec);
 }
 
+/// R = 150 m to the right with 12 % superelevation, over the bridge's 40 m.
+std::shared_ptr<const Alignment> canted_arc() {
+  return std::make_shared<const Alignment>(Alignment::circular_arc(40.0, 150.0, CurveDirection::right, 0.12));
+}
+
 std::shared_ptr<const Alignment> straight() { return std::make_shared<const Alignment>(Alignment::straight(40.0)); }
 
 /// One car (a head car) on a rigid or flexible track.
@@ -115,8 +120,7 @@ TEST(RollingTyres, AligningTorqueTurnsTheTyreTowardItsVelocity) {
 // The analytic tangent, rolling-tyre terms included, is the derivative of the residual on
 // a flexible curved bridge (central differences, exact for a linear system to round-off).
 TEST(RollingTyres, TangentIsTheDerivativeOfTheResidual) {
-  const auto arc = std::make_shared<const Alignment>(Alignment::circular_arc(40.0, 150.0, CurveDirection::right, 0.12));
-  const CoupledSystem system = one_car(bridge_on(arc), false);
+  const CoupledSystem system = one_car(bridge_on(canted_arc()), false);
   const Index n = system.size();
   std::srand(7);
   const Vector u = Vector::Random(n) * 1e-3, v = Vector::Random(n) * 1e-3, a = Vector::Zero(n);
@@ -128,8 +132,7 @@ TEST(RollingTyres, TangentIsTheDerivativeOfTheResidual) {
 // the same pattern and values as tangent() with (0, 0, 1) and (0, 1, 0), and together with M
 // any tangent, on a curved, canted track with the rolling tyres' slip terms.
 TEST(RollingTyres, TangentBlocksAreTheTangentsDerivatives) {
-  const auto arc = std::make_shared<const Alignment>(Alignment::circular_arc(40.0, 150.0, CurveDirection::right, 0.12));
-  const CoupledSystem system = one_car(bridge_on(arc), false);
+  const CoupledSystem system = one_car(bridge_on(canted_arc()), false);
   const Index n = system.size();
   const Vector u = Vector::Zero(n), v = Vector::Zero(n);
   for (double t : {1.7, 0.4}) {
@@ -154,12 +157,11 @@ TEST(RollingTyres, TangentBlocksAreTheTangentsDerivatives) {
 // subsystem_residual computes the structural products over one subsystem's block only: on
 // that subsystem's rows it equals residual() bit for bit (the same sums in the same order).
 TEST(RollingTyres, SubsystemResidualIsTheResidualsRows) {
-  const auto arc = std::make_shared<const Alignment>(Alignment::circular_arc(40.0, 150.0, CurveDirection::right, 0.12));
-  const CoupledSystem system = one_car(bridge_on(arc), false);
+  const CoupledSystem system = one_car(bridge_on(canted_arc()), false);
   const Index n = system.size();
   std::srand(5);
   const Vector u = Vector::Random(n) * 1e-3, v = Vector::Random(n) * 1e-3, a = Vector::Random(n);
-  ASSERT_EQ(system.subsystems().size(), 2u);
+  ASSERT_EQ(system.subsystems().size(), 2u);  // bridge, vehicles
   for (double t : {0.4, 1.7}) {
     Vector full(n), part(n);
     system.residual(t, u, v, a, full);
