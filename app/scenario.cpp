@@ -24,8 +24,41 @@ std::string render(const toml::node& node) {
   return out.str();
 }
 
+/// Levenshtein distance: insertions, deletions and substitutions.
+std::size_t edit_distance(std::string_view a, std::string_view b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diagonal = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t above = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diagonal = above;
+    }
+  }
+  return row[b.size()];
+}
+
+/// Whether `written` looks like a typo of `meant`: at most two edits, and at most a third of
+/// the name (short names such as E and G are too close to one another to tell).
+bool looks_like_typo(std::string_view written, std::string_view meant) {
+  if (written.size() < 3 || meant.size() < 3 || written == meant) return false;
+  const std::size_t distance = edit_distance(written, meant);
+  return distance <= 2 && 3 * distance <= std::max(written.size(), meant.size());
+}
+
+/// "a.b.c" → ("a.b", "c"); a top-level key has an empty parent.
+std::pair<std::string, std::string> split_key(const std::string& key) {
+  const std::size_t dot = key.rfind('.');
+  if (dot == std::string::npos) return {"", key};
+  return {key.substr(0, dot), key.substr(dot + 1)};
+}
+
 /// Reads keys from a parsed scenario, remembering which it read so that every other key
 /// can be rejected as unknown, and turning each bad value into a one-line ScenarioError.
+/// An unknown key that looks like a typo of a key read is named with that key: the one
+/// read if it is missing (`spanz` for a missing `spans`), the nearest read otherwise.
 class KeyReader {
  public:
   KeyReader(const toml::table& root, std::string file, std::set<std::string> overridden)
@@ -38,6 +71,7 @@ class KeyReader {
 
   [[noreturn]] void fail(const std::string& key, const std::string& problem) const {
     const toml::node* node = root_.at_path(key).node();
+    if (!node) reject_typo_of(key);
     const std::string origin = overridden_.count(key) ? " (--set)" : "";
     const bool composite = node && (node->is_table() || (node->is_array() && node->as_array()->is_array_of_tables()));
     if (node && !composite) throw ScenarioError(fmt::format("{}{}: {} = {}: {}", file_, origin, key, render(*node), problem));
@@ -119,9 +153,45 @@ class KeyReader {
       if (const toml::table* sub = node.as_table()) {
         reject_unknown_in(*sub, key);
       } else if (!consumed_.count(key)) {
-        fail(key, "unknown key (see docs/scenario.md)");
+        fail_unknown(key, nearest_read(key));
       }
     }
+  }
+
+  /// The key read in the same table whose name looks most like key's, or "".
+  [[nodiscard]] std::string nearest_read(const std::string& key) const {
+    const auto [parent, name] = split_key(key);
+    std::string best;
+    std::size_t best_distance = std::string::npos;
+    for (const std::string& read : consumed_) {
+      const auto [read_parent, read_name] = split_key(read);
+      if (read_parent != parent || !looks_like_typo(name, read_name)) continue;
+      if (const std::size_t d = edit_distance(name, read_name); d < best_distance) best = read, best_distance = d;
+    }
+    return best;
+  }
+
+  /// A required key is missing: if the same table holds an unread key that looks like a typo
+  /// of it, that key is the user's error, and is reported as unknown.
+  void reject_typo_of(const std::string& missing) const {
+    const auto [parent, name] = split_key(missing);
+    const toml::table* table = parent.empty() ? &root_ : root_.at_path(parent).as_table();
+    if (!table) return;
+    for (const auto& [other, node] : *table) {
+      const std::string key = parent.empty() ? std::string(other.str()) : parent + "." + std::string(other.str());
+      if (!node.is_table() && !consumed_.count(key) && looks_like_typo(other.str(), name)) fail_unknown(key, missing);
+    }
+  }
+
+  /// "FILE:LINE: KEY = VALUE: unknown key (did you mean SUGGESTION?)"; no line for a --set key.
+  [[noreturn]] void fail_unknown(const std::string& key, const std::string& suggestion) const {
+    const toml::node& node = *root_.at_path(key).node();
+    const bool overridden = overridden_.count(key) != 0;
+    const std::string where = overridden ? file_ + " (--set)"
+                              : node.source().begin.line > 0 ? fmt::format("{}:{}", file_, node.source().begin.line)
+                                                             : file_;
+    const std::string hint = suggestion.empty() ? "see docs/scenario.md" : "did you mean " + suggestion + "?";
+    throw ScenarioError(fmt::format("{}: {} = {}: unknown key ({})", where, key, render(node), hint));
   }
 
   const toml::table& root_;

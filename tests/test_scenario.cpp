@@ -1,3 +1,4 @@
+#include <algorithm>
 // Scenario files: every defect is reported in one line naming the file, the key and the
 // value; overrides (--set) reach every key and are checked like the file.
 
@@ -6,6 +7,7 @@
 #include <cmath>
 #include <regex>
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include "app/scenario.hpp"
@@ -91,6 +93,23 @@ TEST_F(ScenarioFile, DensityGivesMassPerLengthUnlessOverridden) {
 }
 
 TEST_F(ScenarioFile, UnknownKeyIsNamed) { expect_error(kValid + "[output]\nrat = 5\n", {"output.rat", "5", "unknown key"}); }
+// A typo of a required key is the user's error, not the key it stands in for: it is named,
+// with its line and the key meant, before "missing" is said of anything.
+TEST_F(ScenarioFile, TypoOfARequiredKeyIsNamedWithTheKeyMeant) {
+  std::string text = kValid;
+  text.replace(text.find("spans ="), 7, "spanz =");
+  expect_error(text, {"bridge.spanz", "unknown key (did you mean bridge.spans?)"});
+  std::string section = kValid;
+  section.replace(section.find("I_vertical"), 10, "I_verticle");
+  expect_error(section, {"bridge.section.I_verticle", "did you mean bridge.section.I_vertical?"});
+}
+// A typo of an optional key is found when the file has been read, with the nearest key read.
+TEST_F(ScenarioFile, TypoOfAnOptionalKeyIsNamedWithTheNearestKey) {
+  expect_error(kValid + "[output]\nrat = 5\n", {"output.rat = 5", "did you mean output.rate?"});
+  const std::string text = kValid + "[output]\nrat = 5\n";
+  const auto line = std::count(text.begin(), text.begin() + static_cast<long>(text.find("rat = 5")), '\n') + 1;
+  expect_error(text, {fmt::format(":{}: output.rat", line)});
+}
 TEST_F(ScenarioFile, UnknownTableIsNamed) { expect_error(kValid + "[outptu]\nrate = 5\n", {"outptu.rate", "unknown key"}); }
 TEST_F(ScenarioFile, WrongTypeIsNamed) { expect_error(with("mass", "mass = \"heavy\""), {"vehicle.mass", "\"heavy\"", "number"}); }
 TEST_F(ScenarioFile, MissingKeyIsNamed) { expect_error(with("E", ""), {"bridge.section.E", "missing"}); }
