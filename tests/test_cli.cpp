@@ -4,6 +4,7 @@
 
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -120,6 +121,18 @@ TEST(Cli, ModesPrintsClassifiedFrequencies) {
   EXPECT_TRUE(fs::exists(out / "modes.csv"));
   EXPECT_TRUE(fs::exists(out / "mode_shapes.csv"));
   fs::remove_all(out);
+}
+
+// More modes than the documented limit of 1000 is bad input: exit 2, one line naming the
+// limit, nothing written (Yang & Yau's beam at 400 elements has 2 400 unknowns).
+TEST(Cli, ModesBeyondTheLimitAreRefused) {
+  const fs::path out = fresh_dir("modes-limit");
+  fs::remove_all(out);
+  const Outcome o = monovbi("modes " + kScenario + " --count 1001 --set bridge.elements_per_span=400 --out " + out.string());
+  EXPECT_EQ(o.exit_code, 2) << o.stderr_text;
+  EXPECT_NE(o.stderr_text.find("1001 modes asked for, more than the limit of 1000"), std::string::npos) << o.stderr_text;
+  EXPECT_EQ(std::count(o.stderr_text.begin(), o.stderr_text.end(), '\n'), 1) << o.stderr_text;
+  EXPECT_FALSE(fs::exists(out / "modes.csv"));
 }
 
 }  // namespace

@@ -1,7 +1,7 @@
-#include <algorithm>
 // Scenario files: every defect is reported in one line naming the file, the key and the
 // value; overrides (--set) reach every key and are checked like the file.
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <cmath>
