@@ -325,6 +325,30 @@ void read_bridge(KeyReader& keys, BridgeSpec& bridge) {
   }
 }
 
+void read_reduction(KeyReader& keys, Scenario& scenario) {
+  const std::string kind = keys.optional_string("bridge.reduction").value_or("none");
+  if (kind != "none" && kind != "modal") keys.fail("bridge.reduction", "must be \"none\" or \"modal\"");
+  const auto cutoff = keys.optional_number("bridge.modes_up_to", "Hz");
+  const auto points = keys.optional_integer("bridge.correction_points");
+  if (kind == "none") {
+    for (const char* key : {"bridge.modes_up_to", "bridge.correction_points"})
+      if (keys.find(key)) keys.fail(key, "applies only with bridge.reduction = \"modal\"");
+    return;
+  }
+  if (scenario.rigid_bridge)
+    keys.fail("bridge.reduction", "a rigid bridge (bridge.rigid = true) has nothing to reduce");
+  ReductionSpec spec;
+  if (cutoff) {
+    if (!(*cutoff > 0.0) || !std::isfinite(*cutoff)) keys.fail("bridge.modes_up_to", "must be a positive frequency (Hz)");
+    spec.modes_up_to = *cutoff;
+  }
+  if (points) {
+    if (*points < 0 || *points > 50) keys.fail("bridge.correction_points", "must be an integer from 0 to 50");
+    spec.correction_points = static_cast<int>(*points);
+  }
+  scenario.reduction = spec;
+}
+
 void read_vehicle(KeyReader& keys, VehicleSpec& vehicle) {
   const auto type = keys.optional_string("vehicle.type");
   if (!type) keys.fail("vehicle.type", "missing (required: \"monorail\", \"sprung_mass\" or \"moving_force\")");
@@ -627,6 +651,7 @@ Scenario load_scenario(const std::filesystem::path& file, const std::vector<Over
     if (!rigid->is_boolean()) keys.fail("bridge.rigid", "expected true or false");
     scenario.rigid_bridge = rigid->value<bool>().value();
   }
+  read_reduction(keys, scenario);
   read_solver(keys, scenario.solver);
   read_output(keys, scenario.output, scenario.bridge);
   read_irregularity(keys, scenario.irregularity, file);

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "model/bridge.hpp"
+#include "model/reduced_bridge.hpp"
 #include "solvers/integrator.hpp"
 
 namespace monovbi {
@@ -75,6 +76,9 @@ struct Scenario {
   std::string name;
   BridgeSpec bridge;
   bool rigid_bridge = false;  ///< bridge.rigid: tyres on a rigid track (vehicle-only studies)
+  /// bridge.reduction = "modal": the bridge in modal coordinates with static correction
+  /// (unset: "none", the finite-element model).
+  std::optional<ReductionSpec> reduction;
   VehicleSpec vehicle;
   IntegratorOptions solver;
   OutputSpec output;

@@ -108,13 +108,22 @@ std::shared_ptr<const TrackIrregularity> make_irregularity(const Scenario& scena
 
 Simulation::Simulation(const Scenario& scenario)
     : scenario_(scenario), bridge_(std::make_shared<const Bridge>(scenario.bridge)) {
+  if (scenario.reduction) {
+    try {
+      reduced_ = std::make_shared<const ReducedBridge>(bridge_, *scenario.reduction);
+    } catch (const ReductionError& e) {
+      throw ScenarioError(fmt::format("{}: bridge.modes_up_to = {:g}: {}", scenario.file.string(),
+                                      scenario.reduction->modes_up_to, e.what()));
+    }
+  }
   VehicleModel vehicle = make_vehicle(scenario.vehicle, scenario.bridge);
   // Stations the contacts travel over: from the train's tail at t = 0 to the head at the end.
   const double margin = 10.0;  // m, beyond the last contact
   const double length = vehicle.length();
   const double end = std::max((bridge_->length() + length) / vehicle.speed, scenario.output.duration.value_or(0.0));
   irregularity_ = make_irregularity(scenario, -length - margin, vehicle.speed * end + margin);
-  system_ = std::make_unique<CoupledSystem>(bridge_, std::move(vehicle), scenario.rigid_bridge, irregularity_);
+  system_ = std::make_unique<CoupledSystem>(bridge_, std::move(vehicle), scenario.rigid_bridge, irregularity_,
+                                            reduced_);
   add_probes();
 }
 
@@ -133,6 +142,15 @@ double Simulation::Probe::read(const Vector& u, const Vector& a) const {
   return 0.0;
 }
 
+Simulation::Probe Simulation::axis_probe(std::string column, Probe::Quantity quantity, const AxisInterpolation& row) const {
+  if (!reduced_) return {std::move(column), quantity, Probe::Source::bridge_axis, row};
+  // The recovered displacement B q read by the same row: a combination of the coordinates.
+  Probe probe{std::move(column), quantity, Probe::Source::combination};
+  const SurfaceRow projected = reduced_->project(row);
+  for (std::size_t j = 0; j < projected.size(); ++j) probe.weights.push_back({projected.unknown[j], projected.value[j]});
+  return probe;
+}
+
 void Simulation::add_probes() {
   using Quantity = Probe::Quantity;
   using Source = Probe::Source;
@@ -141,20 +159,20 @@ void Simulation::add_probes() {
     const AxisInterpolation vertical = bridge_->interpolate(mid, AxisDirection::vertical);
     const AxisInterpolation lateral = bridge_->interpolate(mid, AxisDirection::lateral);
     const std::string span = fmt::format("span{}.mid", i + 1);
-    probes_.push_back({span + ".uz", Quantity::displacement, Source::bridge_axis, vertical});
-    probes_.push_back({span + ".uy", Quantity::displacement, Source::bridge_axis, lateral});
-    probes_.push_back({span + ".az", Quantity::acceleration, Source::bridge_axis, vertical});
-    probes_.push_back({span + ".ay", Quantity::acceleration, Source::bridge_axis, lateral});
+    probes_.push_back(axis_probe(span + ".uz", Quantity::displacement, vertical));
+    probes_.push_back(axis_probe(span + ".uy", Quantity::displacement, lateral));
+    probes_.push_back(axis_probe(span + ".az", Quantity::acceleration, vertical));
+    probes_.push_back(axis_probe(span + ".ay", Quantity::acceleration, lateral));
   }
   for (const ObservationPoint& point : scenario_.output.points) {
     const double s = bridge_->span_start(point.span - 1) +
                      point.at * (bridge_->span_start(point.span) - bridge_->span_start(point.span - 1));
     const AxisInterpolation vertical = bridge_->interpolate(s, AxisDirection::vertical);
     const AxisInterpolation lateral = bridge_->interpolate(s, AxisDirection::lateral);
-    probes_.push_back({point.name + ".uz", Quantity::displacement, Source::bridge_axis, vertical});
-    probes_.push_back({point.name + ".uy", Quantity::displacement, Source::bridge_axis, lateral});
-    probes_.push_back({point.name + ".az", Quantity::acceleration, Source::bridge_axis, vertical});
-    probes_.push_back({point.name + ".ay", Quantity::acceleration, Source::bridge_axis, lateral});
+    probes_.push_back(axis_probe(point.name + ".uz", Quantity::displacement, vertical));
+    probes_.push_back(axis_probe(point.name + ".uy", Quantity::displacement, lateral));
+    probes_.push_back(axis_probe(point.name + ".az", Quantity::acceleration, vertical));
+    probes_.push_back(axis_probe(point.name + ".ay", Quantity::acceleration, lateral));
   }
   const Index v0 = system_->vehicle_begin();
   for (const VehicleBody& body : system_->vehicle().bodies) {

@@ -63,9 +63,13 @@ class Simulation {
     [[nodiscard]] double read(const Vector& u, const Vector& a) const;
   };
   void add_probes();
+  /// A probe reading the bridge axis through a finite-element row (recovered from the
+  /// coordinates when the bridge is reduced).
+  [[nodiscard]] Probe axis_probe(std::string column, Probe::Quantity quantity, const AxisInterpolation& row) const;
 
   Scenario scenario_;
   std::shared_ptr<const Bridge> bridge_;
+  std::shared_ptr<const ReducedBridge> reduced_;  // null: the full model
   std::shared_ptr<const TrackIrregularity> irregularity_;
   std::unique_ptr<CoupledSystem> system_;
   std::vector<Probe> probes_;

@@ -4,6 +4,7 @@ add_library(monovbi_model
   frame_element.cpp
   bridge.cpp
   modal_analysis.cpp
+  reduced_bridge.cpp
   vehicle.cpp
   monorail.cpp
   irregularity.cpp

@@ -25,6 +25,40 @@ double AxisInterpolation::apply_slope(const Vector& x) const {
   return sum;
 }
 
+void SurfaceRow::assign(const AxisInterpolation& row) {
+  support = row.element;
+  first = -1;
+  unknown.assign(row.unknown.begin(), row.unknown.begin() + row.count);
+  value.assign(row.value.begin(), row.value.begin() + row.count);
+  slope.assign(row.slope.begin(), row.slope.begin() + row.count);
+}
+
+namespace {
+Eigen::Map<const Vector> dense(const std::vector<double>& v) { return {v.data(), static_cast<Index>(v.size())}; }
+}  // namespace
+
+double SurfaceRow::apply(const Vector& x) const {
+  if (first >= 0) return dense(value).dot(x.segment(first, static_cast<Index>(value.size())));
+  double sum = 0.0;
+  for (std::size_t k = 0; k < unknown.size(); ++k) sum += value[k] * x[unknown[k]];
+  return sum;
+}
+
+double SurfaceRow::apply_slope(const Vector& x) const {
+  if (first >= 0) return dense(slope).dot(x.segment(first, static_cast<Index>(slope.size())));
+  double sum = 0.0;
+  for (std::size_t k = 0; k < unknown.size(); ++k) sum += slope[k] * x[unknown[k]];
+  return sum;
+}
+
+void SurfaceRow::scatter(double scale, Vector& x) const {
+  if (first >= 0) {
+    x.segment(first, static_cast<Index>(value.size())) += scale * dense(value);
+    return;
+  }
+  for (std::size_t k = 0; k < unknown.size(); ++k) x[unknown[k]] += scale * value[k];
+}
+
 std::pair<double, double> rayleigh_coefficients(double zeta, double omega1, double omega2) {
   // ζ(ω) = a₀/(2ω) + a₁ω/2 equal to ζ at ω₁ and ω₂.
   return {2 * zeta * omega1 * omega2 / (omega1 + omega2), 2 * zeta / (omega1 + omega2)};
@@ -308,6 +342,11 @@ int Bridge::element_at(double s) const {
 }
 
 AxisInterpolation Bridge::interpolate(double s, AxisDirection direction) const {
+  if (element_at(s) < 0) return {};
+  return interpolate(s, axis_point(s, direction));
+}
+
+SectionPoint Bridge::axis_point(double s, AxisDirection direction) const {
   const int e = element_at(s);
   if (e < 0) return {};
   const Eigen::Matrix3d& frame = elements_[e].frame;
@@ -316,7 +355,7 @@ AxisInterpolation Bridge::interpolate(double s, AxisDirection direction) const {
   const Eigen::Vector3d global =
       direction == AxisDirection::vertical ? up : up.cross(frame.row(0).transpose()).normalized();
   const Eigen::Vector3d local = frame * global;
-  return interpolate(s, SectionPoint{0.0, 0.0, local.y(), local.z()});
+  return SectionPoint{0.0, 0.0, local.y(), local.z()};
 }
 
 AxisInterpolation Bridge::interpolate(double s, const SectionPoint& point) const {

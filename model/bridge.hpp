@@ -92,6 +92,27 @@ struct AxisInterpolation {
   [[nodiscard]] double apply_slope(const Vector& x) const;
 };
 
+/// The same reading with any number of terms: a reduced bridge couples each of its
+/// coordinates to every contact. Its storage is kept between assignments, so that refilling
+/// a row allocates nothing once it has been as long.
+struct SurfaceRow {
+  /// What the terms depend on: the element for a finite-element row, 0 for a reduced
+  /// bridge's (the same coordinates everywhere), −1 for none (a rigid track).
+  int support = -1;
+  /// ≥ 0 when the unknowns are first, first + 1, …: a dense row, read without indexing.
+  Index first = -1;
+  std::vector<Index> unknown;
+  std::vector<double> value, slope;  ///< slope: d value / d station, 1/m
+
+  void assign(const AxisInterpolation& row);
+  void clear() { support = -1, first = -1, unknown.clear(), value.clear(), slope.clear(); }
+  [[nodiscard]] std::size_t size() const { return unknown.size(); }
+  [[nodiscard]] double apply(const Vector& x) const;
+  [[nodiscard]] double apply_slope(const Vector& x) const;
+  /// x[unknown[k]] += scale · value[k].
+  void scatter(double scale, Vector& x) const;
+};
+
 /// Global directions at the girder axis: vertical = up (Z), lateral = level, to the left
 /// of travel (the outside of a right-hand curve).
 enum class AxisDirection { vertical, lateral };
@@ -119,6 +140,10 @@ class Bridge {
   [[nodiscard]] AxisInterpolation interpolate(double s, AxisDirection direction) const;
   /// A section point's displacement at station s along its direction (section frame).
   [[nodiscard]] AxisInterpolation interpolate(double s, const SectionPoint& point) const;
+  /// The section point (the axis, with the element frame's components of the global
+  /// direction) that interpolate(s, direction) reads.
+  [[nodiscard]] SectionPoint axis_point(double s, AxisDirection direction) const;
+  [[nodiscard]] int elements_per_span() const { return elements_per_span_; }
 
   /// The running surface's centre line, measured along the section's up direction.
   [[nodiscard]] SectionPoint running_surface() const;

@@ -42,17 +42,22 @@ SparseMatrix sized(const SparseMatrix& m, Index n) {
 }  // namespace
 
 CoupledSystem::CoupledSystem(std::shared_ptr<const Bridge> bridge, VehicleModel vehicle, bool rigid_bridge,
-                             std::shared_ptr<const TrackIrregularity> irregularity)
+                             std::shared_ptr<const TrackIrregularity> irregularity,
+                             std::shared_ptr<const ReducedBridge> reduced)
     : bridge_(std::move(bridge)),
+      reduced_(std::move(reduced)),
       vehicle_(std::move(vehicle)),
       rigid_bridge_(rigid_bridge),
       irregularity_(irregularity && !irregularity->is_smooth() ? std::move(irregularity) : nullptr) {
-  const Index nb = bridge_->unknowns(), nv = vehicle_.unknowns();
+  if (reduced_ && &reduced_->bridge() != bridge_.get())
+    throw std::invalid_argument("the reduced bridge is a reduction of another bridge");
+  bridge_unknowns_ = reduced_ ? reduced_->unknowns() : bridge_->unknowns();
+  const Index nb = bridge_unknowns_, nv = vehicle_.unknowns();
   mass_.resize(nb + nv);
-  mass_ << bridge_->mass(), vehicle_.mass;
+  mass_ << (reduced_ ? reduced_->mass() : bridge_->mass()), vehicle_.mass;
   mass_matrix_ = diagonal_matrix(mass_);
-  stiffness_ = block_diagonal(bridge_->stiffness(), sized(vehicle_.stiffness, nv));
-  damping_ = block_diagonal(bridge_->damping(), sized(vehicle_.damping, nv));
+  stiffness_ = block_diagonal(reduced_ ? reduced_->stiffness() : bridge_->stiffness(), sized(vehicle_.stiffness, nv));
+  damping_ = block_diagonal(reduced_ ? reduced_->damping() : bridge_->damping(), sized(vehicle_.damping, nv));
 
   // The contacts' springs seen from the vehicle alone (the bridge held still): constant,
   // the vehicle's part of the staggered scheme's subsystem tangent.
@@ -89,11 +94,6 @@ CoupledSystem::CoupledSystem(std::shared_ptr<const Bridge> bridge, VehicleModel 
     if (surface.kind == Kind::running) point.offset_y = surface.across;
     section_points_.push_back(point);
   }
-  for (const ContactPoint& contact : vehicle_.contacts)
-    if (contact.vehicle_weights.size() > kMaxContactSupport - AxisInterpolation::kMaxTerms)
-      throw std::invalid_argument(contact.name + ": more than " +
-                                  std::to_string(kMaxContactSupport - AxisInterpolation::kMaxTerms) +
-                                  " vehicle unknowns on one contact");
   lifted_.assign(vehicle_.contacts.size(), 0);
   for (std::size_t k = 0; k < vehicle_.contacts.size(); ++k)
     if (vehicle_.contacts[k].unilateral && is_stiff(k)) unilateral_.push_back(k);
@@ -102,22 +102,41 @@ CoupledSystem::CoupledSystem(std::shared_ptr<const Bridge> bridge, VehicleModel 
     if (surface.kind != Kind::running) throw std::invalid_argument(tyre.name + ": a rolling tyre must run on the running surface");
     rolling_patches_.push_back({surface.across, bridge_->running_surface().offset_z, 1.0, 0.0});
   }
+  coupled_index_.assign(static_cast<std::size_t>(nv), -1);
+  const auto couple = [this](Index i) {
+    if (coupled_index_[static_cast<std::size_t>(i)] >= 0) return;
+    coupled_index_[static_cast<std::size_t>(i)] = static_cast<int>(coupled_vehicle_unknowns_.size());
+    coupled_vehicle_unknowns_.push_back(i);
+  };
+  for (const ContactPoint& contact : vehicle_.contacts)
+    for (auto [i, w] : contact.vehicle_weights) couple(i);
+  for (const RollingTyre& tyre : vehicle_.rolling_tyres) {
+    for (auto [i, w] : tyre.lateral_weights) couple(i);
+    couple(tyre.heading);
+  }
   subsystems_.push_back({"bridge", 0, nb});
   if (nv > 0) subsystems_.push_back({"vehicles", nb, nb + nv});
 }
 
-AxisInterpolation CoupledSystem::contact_row(std::size_t k, double t) const {
-  using Kind = ContactSurface::Kind;
-  if (rigid_bridge_) return {};
-  if (vehicle_.contacts[k].surface.kind == Kind::axis_vertical)
-    return bridge_->interpolate(station(k, t), AxisDirection::vertical);
-  return bridge_->interpolate(station(k, t), section_points_[k]);
+void CoupledSystem::surface_row(double s, const SectionPoint& point, SurfaceRow& row) const {
+  if (reduced_) reduced_->surface_row(s, point, row);
+  else row.assign(bridge_->interpolate(s, point));
 }
 
-CoupledSystem::RollingRows CoupledSystem::rolling_rows(std::size_t j, double t) const {
-  if (rigid_bridge_) return {};
+void CoupledSystem::contact_row(std::size_t k, double t, SurfaceRow& row) const {
+  using Kind = ContactSurface::Kind;
+  if (rigid_bridge_) return row.clear();
+  const double s = station(k, t);
+  if (vehicle_.contacts[k].surface.kind == Kind::axis_vertical)
+    return surface_row(s, bridge_->axis_point(s, AxisDirection::vertical), row);
+  surface_row(s, section_points_[k], row);
+}
+
+void CoupledSystem::rolling_rows(std::size_t j, double t, RollingRows& rows) const {
+  if (rigid_bridge_) return rows.patch.clear(), rows.axis.clear();
   const double s = station(vehicle_.rolling_tyres[j].contact, t);
-  return {bridge_->interpolate(s, rolling_patches_[j]), bridge_->interpolate(s, SectionPoint{0.0, 0.0, 1.0, 0.0})};
+  surface_row(s, rolling_patches_[j], rows.patch);
+  surface_row(s, SectionPoint{0.0, 0.0, 1.0, 0.0}, rows.axis);
 }
 
 const CoupledSystem::Kinematics& CoupledSystem::kinematics(double t) const {
@@ -128,13 +147,13 @@ const CoupledSystem::Kinematics& CoupledSystem::kinematics(double t) const {
   now.rows.resize(contacts);
   now.offsets.resize(contacts);
   for (std::size_t k = 0; k < contacts; ++k) {
-    now.rows[k] = contact_row(k, t);
+    contact_row(k, t, now.rows[k]);
     now.offsets[k] = geometric_offset(k, t);
   }
   now.rolling.resize(tyres);
   now.frame_turn.resize(tyres);
   for (std::size_t j = 0; j < tyres; ++j) {
-    now.rolling[j] = rolling_rows(j, t);
+    rolling_rows(j, t, now.rolling[j]);
     // The frame turns with the track at the body's station: a patch a lever ahead moves by −vκ·lever.
     const ContactPoint& contact = vehicle_.contacts[vehicle_.rolling_tyres[j].contact];
     now.frame_turn[j] = track_geometry(station(vehicle_.rolling_tyres[j].contact, t) - contact.lever).curvature *
@@ -163,8 +182,10 @@ void CoupledSystem::for_each_slip_reaction(std::size_t j, const RollingRows& row
   const Index v0 = vehicle_begin();
   for (auto [i, w] : tyre.lateral_weights) visit(v0 + i, tyre.cornering_stiffness * w);
   visit(v0 + tyre.heading, -tyre.aligning_stiffness);
-  for (int m = 0; m < rows.patch.count; ++m) visit(rows.patch.unknown[m], -tyre.cornering_stiffness * rows.patch.value[m]);
-  for (int m = 0; m < rows.axis.count; ++m) visit(rows.axis.unknown[m], tyre.aligning_stiffness * rows.axis.slope[m]);
+  for (std::size_t m = 0; m < rows.patch.size(); ++m)
+    visit(rows.patch.unknown[m], -tyre.cornering_stiffness * rows.patch.value[m]);
+  for (std::size_t m = 0; m < rows.axis.size(); ++m)
+    visit(rows.axis.unknown[m], tyre.aligning_stiffness * rows.axis.slope[m]);
 }
 
 template <class Visit>
@@ -172,7 +193,7 @@ void CoupledSystem::for_each_slip_rate(std::size_t j, const RollingRows& rows, V
   const RollingTyre& tyre = vehicle_.rolling_tyres[j];
   const Index v0 = vehicle_begin();
   for (auto [i, w] : tyre.lateral_weights) visit(v0 + i, w / vehicle_.speed);
-  for (int m = 0; m < rows.patch.count; ++m) visit(rows.patch.unknown[m], -rows.patch.value[m] / vehicle_.speed);
+  for (std::size_t m = 0; m < rows.patch.size(); ++m) visit(rows.patch.unknown[m], -rows.patch.value[m] / vehicle_.speed);
 }
 
 TrackGeometry CoupledSystem::track_geometry(double s) const {
@@ -260,7 +281,7 @@ bool CoupledSystem::set_modes(std::span<const int> direction) const {
 double CoupledSystem::spring_force(std::size_t k, const Kinematics& now, const Vector& u, const Vector& v) const {
   const ContactPoint& contact = vehicle_.contacts[k];
   if (!is_stiff(k)) return 0.0;
-  const AxisInterpolation& row = now.rows[k];
+  const SurfaceRow& row = now.rows[k];
   const auto [offset, offset_rate] = now.offsets[k];
   double g = row.apply(u) + offset;
   double g_dot = row.apply(v) + vehicle_.speed * row.apply_slope(u) + offset_rate;  // convective term
@@ -295,10 +316,10 @@ void CoupledSystem::add_interaction_terms(double t, const Vector& u, const Vecto
   const Index v0 = vehicle_begin();
   const Kinematics& now = kinematics(t);
   for (std::size_t k = 0; k < vehicle_.contacts.size(); ++k) {
-    const AxisInterpolation& row = now.rows[k];
+    const SurfaceRow& row = now.rows[k];
     const double dynamic = dynamic_force(k, now, u, v);
     const double total = vehicle_.contacts[k].preload + dynamic;
-    for (int j = 0; j < row.count; ++j) r[row.unknown[j]] += row.value[j] * total;
+    row.scatter(total, r);
     // The vehicle's weight balances the preload, so only the dynamic part moves it.
     for (auto [i, w] : vehicle_.contacts[k].vehicle_weights) r[v0 + i] -= w * dynamic;
   }
@@ -316,16 +337,19 @@ void CoupledSystem::generate_coupling_terms(double t) const {
   const Kinematics& now = kinematics(t);
   std::vector<CouplingTerm>& terms = coupling_terms_;
   terms.clear();
-  // A contact's unknowns with (L, L'): its bridge row, then its vehicle weights (the
-  // constructor checks that they fit).
-  std::array<std::pair<Index, std::pair<double, double>>, kMaxContactSupport> support;
+  if (reduced_ && !rigid_bridge_) {
+    generate_reduced_coupling_terms(now);
+  } else {
+  // A contact's unknowns with (L, L'): its bridge row, then its vehicle weights.
+  auto& support = support_;
   for (std::size_t k = 0; k < vehicle_.contacts.size(); ++k) {
     if (!is_active(k)) continue;
     const ContactPoint& contact = vehicle_.contacts[k];
-    const AxisInterpolation& row = now.rows[k];
-    std::size_t count = 0;
-    for (int j = 0; j < row.count; ++j) support[count++] = {row.unknown[j], {row.value[j], row.slope[j]}};
-    for (auto [i, w] : contact.vehicle_weights) support[count++] = {v0 + i, {-w, 0.0}};
+    const SurfaceRow& row = now.rows[k];
+    support.clear();
+    for (std::size_t j = 0; j < row.size(); ++j) support.push_back({row.unknown[j], {row.value[j], row.slope[j]}});
+    for (auto [i, w] : contact.vehicle_weights) support.push_back({v0 + i, {-w, 0.0}});
+    const std::size_t count = support.size();
     for (std::size_t a = 0; a < count; ++a) {
       const auto [i, Li] = support[a];
       for (std::size_t b = 0; b < count; ++b) {
@@ -345,6 +369,7 @@ void CoupledSystem::generate_coupling_terms(double t) const {
       terms.push_back({i, heading, -R, 0.0});
     });
   }
+  }
 
   TangentPattern& pattern = tangent_pattern_;
   const bool same = pattern.matrix.rows() == size() && pattern.coupling.size() == terms.size() &&
@@ -352,6 +377,79 @@ void CoupledSystem::generate_coupling_terms(double t) const {
                       return x.row == p.first && x.column == p.second;
                     });
   if (!same) rebuild_tangent_pattern(terms);
+}
+
+void CoupledSystem::generate_reduced_coupling_terms(const Kinematics& now) const {
+  // Each interaction adds a ⊗ b to the tangent. A contact: a = (L, −w), ∂r/∂u gets
+  // a ⊗ (k·a + c·v·(L', 0)) and ∂r/∂v gets a ⊗ c·a. A rolling tyre: a = its reaction R,
+  // ∂r/∂v gets R ⊗ ∂α/∂v and ∂r/∂u gets R ⊗ (−e_heading). The coordinates' parts are dense.
+  const Index m = bridge_unknowns_, v0 = vehicle_begin();
+  const auto coupled = static_cast<Index>(coupled_vehicle_unknowns_.size());
+  const auto interactions = static_cast<Index>(vehicle_.contacts.size() + vehicle_.rolling_tyres.size());
+  DenseCoupling& d = dense_;
+  d.left.setZero(interactions, m);
+  d.right_u.setZero(interactions, m);
+  d.right_v.setZero(interactions, m);
+  d.to_vehicle_u.setZero(m, coupled);
+  d.to_vehicle_v.setZero(m, coupled);
+  d.from_vehicle_u.setZero(coupled, m);
+  d.from_vehicle_v.setZero(coupled, m);
+  std::vector<CouplingTerm>& terms = coupling_terms_;  // the vehicle × vehicle terms, sparse
+  const auto place = [this, v0](Index i) { return coupled_index_[static_cast<std::size_t>(i - v0)]; };
+  Index r = 0;
+  for (std::size_t k = 0; k < vehicle_.contacts.size(); ++k) {
+    if (!is_active(k)) continue;
+    const ContactPoint& contact = vehicle_.contacts[k];
+    const double K = contact.stiffness, C = contact.damping;
+    const Eigen::Map<const Vector> L(now.rows[k].value.data(), m), slope(now.rows[k].slope.data(), m);
+    d.left.row(r) = L.transpose();
+    d.right_u.row(r) = (K * L + C * vehicle_.speed * slope).transpose();
+    d.right_v.row(r) = (C * L).transpose();
+    for (auto [i, wi] : contact.vehicle_weights) {
+      const int c = place(v0 + i);
+      d.to_vehicle_u.col(c) -= wi * K * L;
+      d.to_vehicle_v.col(c) -= wi * C * L;
+      d.from_vehicle_u.row(c) -= wi * d.right_u.row(r);
+      d.from_vehicle_v.row(c) -= wi * d.right_v.row(r);
+      for (auto [j, wj] : contact.vehicle_weights) terms.push_back({v0 + i, v0 + j, wi * wj * K, wi * wj * C});
+    }
+    ++r;
+  }
+  std::vector<std::pair<Index, double>> reaction, rate;  // a rolling tyre's vehicle parts
+  for (std::size_t j = 0; j < vehicle_.rolling_tyres.size(); ++j) {
+    if (!grips(j)) continue;
+    const RollingRows& rows = now.rolling[j];
+    const Index heading = v0 + vehicle_.rolling_tyres[j].heading;
+    reaction.clear(), rate.clear();
+    for_each_slip_reaction(j, rows, [&](Index i, double R) {
+      if (i < v0) d.left(r, i) += R;
+      else reaction.push_back({i, R});
+    });
+    for_each_slip_rate(j, rows, [&](Index i, double rho) {
+      if (i < v0) d.right_v(r, i) += rho;
+      else rate.push_back({i, rho});
+    });
+    d.to_vehicle_u.col(place(heading)) -= d.left.row(r).transpose();
+    for (auto [i, rho] : rate) d.to_vehicle_v.col(place(i)) += rho * d.left.row(r).transpose();
+    for (auto [i, R] : reaction) {
+      d.from_vehicle_v.row(place(i)) += R * d.right_v.row(r);
+      for (auto [k, rho] : rate) terms.push_back({i, k, 0.0, R * rho});
+      terms.push_back({i, heading, -R, 0.0});
+    }
+    ++r;
+  }
+  d.bridge_u.noalias() = d.left.topRows(r).transpose() * d.right_u.topRows(r);
+  d.bridge_v.noalias() = d.left.topRows(r).transpose() * d.right_v.topRows(r);
+  // Every entry of the dense blocks is a term, zero or not, so that the pattern stays put.
+  for (Index j = 0; j < m; ++j)
+    for (Index i = 0; i < m; ++i) terms.push_back({i, j, d.bridge_u(i, j), d.bridge_v(i, j)});
+  for (Index c = 0; c < coupled; ++c) {
+    const Index vehicle = v0 + coupled_vehicle_unknowns_[static_cast<std::size_t>(c)];
+    for (Index i = 0; i < m; ++i) {
+      terms.push_back({i, vehicle, d.to_vehicle_u(i, c), d.to_vehicle_v(i, c)});
+      terms.push_back({vehicle, i, d.from_vehicle_u(c, i), d.from_vehicle_v(c, i)});
+    }
+  }
 }
 
 void CoupledSystem::assemble_tangent(TangentCoefficients c, SparseMatrix& G) const {
@@ -429,7 +527,7 @@ std::uint64_t CoupledSystem::pattern_epoch(double t) const {
   const Kinematics& now = kinematics(t);
   for (std::size_t k = 0; k < vehicle_.contacts.size(); ++k) {
     if (!is_stiff(k)) continue;  // a lifted contact leaves the pattern: element "−1"
-    const auto element = static_cast<std::uint64_t>(lifted(k) ? 0 : now.rows[k].element + 1);
+    const auto element = static_cast<std::uint64_t>(lifted(k) ? 0 : now.rows[k].support + 1);
     hash = (hash ^ element) * 1099511628211ull;
   }
   return hash;
@@ -489,7 +587,7 @@ std::vector<std::string> CoupledSystem::interaction_force_names() const {
 }
 
 std::string CoupledSystem::unknown_name(Index i) const {
-  if (i < vehicle_begin()) return bridge_->unknown_name(i);
+  if (i < vehicle_begin()) return reduced_ ? reduced_->unknown_name(i) : bridge_->unknown_name(i);
   const auto local = static_cast<std::size_t>(i - vehicle_begin());
   return local < vehicle_.unknown_names.size() ? vehicle_.unknown_names[local]
                                                : "vehicle unknown " + std::to_string(local);

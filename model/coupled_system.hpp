@@ -9,6 +9,7 @@
 
 #include "model/bridge.hpp"
 #include "model/irregularity.hpp"
+#include "model/reduced_bridge.hpp"
 #include "model/second_order_system.hpp"
 #include "model/vehicle.hpp"
 
@@ -27,8 +28,11 @@ class CoupledSystem final : public SecondOrderSystem {
   /// carry no load), for vehicle-only studies on the same alignment.
   /// irregularity: the surfaces' deviations every contact reads at its station (null:
   /// smooth), on the bridge and on the rigid approach track alike.
+  /// reduced: the bridge's unknowns are these generalised coordinates instead of the
+  /// finite-element DOFs (null: the full model). It must reduce `bridge`.
   CoupledSystem(std::shared_ptr<const Bridge> bridge, VehicleModel vehicle, bool rigid_bridge = false,
-                std::shared_ptr<const TrackIrregularity> irregularity = nullptr);
+                std::shared_ptr<const TrackIrregularity> irregularity = nullptr,
+                std::shared_ptr<const ReducedBridge> reduced = nullptr);
 
   Index size() const override { return mass_.size(); }
   const Vector& mass_diagonal() const override { return mass_; }
@@ -62,9 +66,11 @@ class CoupledSystem final : public SecondOrderSystem {
   std::string unknown_name(Index i) const override;
 
   [[nodiscard]] const Bridge& bridge() const { return *bridge_; }
+  /// The reduction the bridge's unknowns are coordinates of; null for the full model.
+  [[nodiscard]] const ReducedBridge* reduced() const { return reduced_.get(); }
   [[nodiscard]] const VehicleModel& vehicle() const { return vehicle_; }
   /// Index of the vehicle's first unknown in the system.
-  [[nodiscard]] Index vehicle_begin() const { return bridge_->unknowns(); }
+  [[nodiscard]] Index vehicle_begin() const { return bridge_unknowns_; }
   /// Station of contact k at time t, m.
   [[nodiscard]] double station(std::size_t k, double t) const {
     return vehicle_.speed * t - vehicle_.contacts[k].offset;
@@ -78,7 +84,9 @@ class CoupledSystem final : public SecondOrderSystem {
   /// The bridge surface's part of contact k's compression g = L·u at time t: its row over
   /// the bridge unknowns (values) and the row L' of the convective rate (slopes), so that
   /// ġ = L·v + speed·L'·u; the vehicle's part is −B from its weights.
-  [[nodiscard]] AxisInterpolation contact_row(std::size_t k, double t) const;
+  void contact_row(std::size_t k, double t, SurfaceRow& row) const;
+  /// A section point's row at station s over the bridge's unknowns, full or reduced.
+  void surface_row(double s, const SectionPoint& point, SurfaceRow& row) const;
   /// The surface's offset (m) from the body's frame at contact k's station, and its rate
   /// (m/s): a curve's chord offset −κa²/2, the cant's turn θ₀'a over the lever a, and the
   /// track irregularity of the contact's surface along its direction.
@@ -87,9 +95,9 @@ class CoupledSystem final : public SecondOrderSystem {
   /// patch, and the girder axis' lateral displacement there (whose slope is the rotation
   /// about the surface normal that the aligning torque works on).
   struct RollingRows {
-    AxisInterpolation patch, axis;
+    SurfaceRow patch, axis;
   };
-  [[nodiscard]] RollingRows rolling_rows(std::size_t j, double t) const;
+  void rolling_rows(std::size_t j, double t, RollingRows& rows) const;
   /// Everything the contacts read at time t that does not depend on the state (the system
   /// is linear in (u, v) at a given t). The solvers evaluate the equations several times at
   /// one t — Newton iterations, coupling passes, the tangent, the output — and the rows'
@@ -97,7 +105,7 @@ class CoupledSystem final : public SecondOrderSystem {
   /// most of a residual's cost, so they are computed once per t.
   struct Kinematics {
     double t = std::numeric_limits<double>::quiet_NaN();  // NaN: nothing computed yet
-    std::vector<AxisInterpolation> rows;             // per contact: contact_row
+    std::vector<SurfaceRow> rows;                    // per contact: contact_row
     std::vector<std::pair<double, double>> offsets;  // per contact: geometric_offset
     std::vector<RollingRows> rolling;                // per rolling tyre: rolling_rows
     std::vector<double> frame_turn;                  // per rolling tyre: κ·lever at its body, rad
@@ -128,6 +136,8 @@ class CoupledSystem final : public SecondOrderSystem {
   }
 
   std::shared_ptr<const Bridge> bridge_;
+  std::shared_ptr<const ReducedBridge> reduced_;
+  Index bridge_unknowns_ = 0;
   VehicleModel vehicle_;
   std::vector<SectionPoint> section_points_;  // per contact; unused for the axis
   std::vector<SectionPoint> rolling_patches_;  // per rolling tyre: the running surface, lateral
@@ -155,14 +165,14 @@ class CoupledSystem final : public SecondOrderSystem {
   };
   /// The contacts' terms at t into coupling_terms_, with the pattern rebuilt if they moved.
   void generate_coupling_terms(double t) const;
+  /// A reduced bridge's terms: every contact couples every coordinate, so the coordinate
+  /// blocks are summed as dense products (Lᵀ·D·L) and each of their entries is one term.
+  void generate_reduced_coupling_terms(const Kinematics& now) const;
   /// G = c.mass·M + c.damping·∂r/∂v + c.stiffness·∂r/∂u from the terms last generated.
   void assemble_tangent(TangentCoefficients c, SparseMatrix& G) const;
   void rebuild_tangent_pattern(const std::vector<CouplingTerm>& terms) const;
   /// r += the contacts' forces, the rolling tyres' slip forces and the curve terms (r = … − f).
   void add_interaction_terms(double t, const Vector& u, const Vector& v, Vector& r) const;
-  /// The most unknowns one contact couples: its bridge row and its vehicle weights (a
-  /// monorail tyre has at most 5, its bogie's degrees of freedom).
-  static constexpr std::size_t kMaxContactSupport = AxisInterpolation::kMaxTerms + 16;
 
   // The system's mutable state: its modes (per contact), and caches — the last time's
   // kinematics, the tangent's pattern and scratch. A CoupledSystem is not to be shared by two
@@ -171,6 +181,18 @@ class CoupledSystem final : public SecondOrderSystem {
   mutable Kinematics kinematics_;
   mutable TangentPattern tangent_pattern_;
   mutable std::vector<CouplingTerm> coupling_terms_;
+  mutable std::vector<std::pair<Index, std::pair<double, double>>> support_;  // one contact's (L, L')
+  /// Reduced bridge: the vehicle unknowns any contact or rolling tyre reads, and scratch for
+  /// the dense coupling blocks.
+  std::vector<Index> coupled_vehicle_unknowns_;
+  std::vector<int> coupled_index_;  // per vehicle unknown: its place in the list above, or −1
+  struct DenseCoupling {
+    Eigen::MatrixXd left, right_u, right_v;          // one row per contact or rolling tyre
+    Eigen::MatrixXd bridge_u, bridge_v;              // coordinates × coordinates
+    Eigen::MatrixXd to_vehicle_u, to_vehicle_v;      // coordinates × coupled vehicle unknowns
+    Eigen::MatrixXd from_vehicle_u, from_vehicle_v;  // coupled vehicle unknowns × coordinates
+  };
+  mutable DenseCoupling dense_;
 };
 
 }  // namespace monovbi

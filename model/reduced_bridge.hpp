@@ -1,0 +1,83 @@
+#pragma once
+// A reduced bridge: the finite-element bridge's motion in a few generalised coordinates,
+// u = B q, with B its natural modes up to a cutoff frequency and static correction vectors
+// (docs/theory.md §3.5). The tyres read the surface through smooth fields along each span,
+// so that the contact forces have no kinks where a tyre passes from one element to the next.
+
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "model/bridge.hpp"
+
+namespace monovbi {
+
+struct ReductionSpec {
+  /// Hz: the natural modes kept are those at or below this frequency (piers and cap beams
+  /// included).
+  double modes_up_to = 60.0;
+  /// Stations per span, equally spaced inside it, at which unit vertical, lateral and
+  /// torsional loads give the static correction vectors (0: modes only).
+  int correction_points = 3;
+};
+
+/// A reduction that cannot be built as asked (no mode below the cutoff, too many modes):
+/// bad input, not a failure of the solver.
+class ReductionError : public std::invalid_argument {
+ public:
+  using std::invalid_argument::invalid_argument;
+};
+
+class ReducedBridge {
+ public:
+  /// Throws ReductionError when no mode lies at or below spec.modes_up_to.
+  ReducedBridge(std::shared_ptr<const Bridge> bridge, const ReductionSpec& spec);
+
+  [[nodiscard]] const Bridge& bridge() const { return *bridge_; }
+  /// Number of generalised coordinates; each is the amplitude (m) of its basis vector,
+  /// scaled to a largest nodal displacement of 1 (a rotation times the running surface's
+  /// height above the centroid).
+  [[nodiscard]] Index unknowns() const { return basis_.cols(); }
+  /// The generalised masses bᵀMb (kg), stiffnesses bᵀKb (N/m) and Rayleigh damping
+  /// a₀·m + a₁·k (N·s/m) with the full bridge's a₀, a₁: all diagonal, since B is M- and
+  /// K-orthogonal.
+  [[nodiscard]] const Vector& mass() const { return mass_; }
+  [[nodiscard]] const SparseMatrix& stiffness() const { return stiffness_; }
+  [[nodiscard]] const SparseMatrix& damping() const { return damping_; }
+  /// B: the full bridge's unknowns (rows) in terms of the coordinates (columns).
+  [[nodiscard]] const Eigen::MatrixXd& basis() const { return basis_; }
+  /// Natural frequency of each coordinate, Hz, ascending within the modes and within the
+  /// correction vectors.
+  [[nodiscard]] const std::vector<double>& frequencies() const { return frequencies_hz_; }
+  [[nodiscard]] int kept_modes() const { return kept_modes_; }
+  [[nodiscard]] int correction_vectors() const { return static_cast<int>(unknowns()) - kept_modes_; }
+
+  /// A section point's displacement along its direction at station s (m), over every
+  /// coordinate, from cubic splines through the nodal values along the span (C² inside a
+  /// span, with the nodal rotations as end slopes). Off the bridge every term is zero, so
+  /// that the row's unknowns never change.
+  void surface_row(double s, const SectionPoint& point, SurfaceRow& row) const;
+  /// A finite-element row (over the full bridge's unknowns) over the coordinates instead:
+  /// exactly the reading of the recovered displacement B q, for the outputs.
+  [[nodiscard]] SurfaceRow project(const AxisInterpolation& full) const;
+  /// "bridge mode 3 (6.39 Hz)", "bridge correction 2 (151 Hz)".
+  [[nodiscard]] std::string unknown_name(Index j) const;
+
+ private:
+  void build_basis(const ReductionSpec& spec);
+  void build_splines();
+
+  std::shared_ptr<const Bridge> bridge_;
+  Eigen::MatrixXd basis_;
+  std::vector<double> frequencies_hz_;
+  int kept_modes_ = 0;
+  Vector mass_;
+  SparseMatrix stiffness_, damping_;
+  /// Per girder node (span by span, nodes along it), per channel — lateral displacement
+  /// uy, vertical uz, twist θx, in the node's frame — the values over the coordinates, then
+  /// the splines' second derivatives d²/ds²: splines_[((node·6) + c)·n + j], c < 3 values.
+  std::vector<double> splines_;
+};
+
+}  // namespace monovbi
