@@ -33,6 +33,19 @@ nlohmann::ordered_json make_summary(const Simulation& simulation, const RunResul
                          {"file", simulation.scenario().file.string()},
                          {"duration_s", simulation.duration()},
                          {"output_rate_hz", simulation.scenario().output.rate}};
+  {
+    nlohmann::ordered_json& model = summary["bridge_model"] = nlohmann::ordered_json::object();
+    const ReducedBridge* reduced = simulation.system().reduced();
+    model["reduction"] = reduced ? "modal" : "none";
+    model["unknowns"] = simulation.system().bridge().unknowns();  // of the finite-element bridge
+    if (reduced) {
+      model["modes_up_to_hz"] = simulation.scenario().reduction->modes_up_to;
+      model["coordinates"] = reduced->unknowns();
+      model["modes"] = reduced->kept_modes();
+      model["correction_vectors"] = reduced->correction_vectors();
+      model["highest_mode_hz"] = reduced->frequencies()[static_cast<std::size_t>(reduced->kept_modes() - 1)];
+    }
+  }
   nlohmann::ordered_json& bridge = summary["bridge"] = nlohmann::ordered_json::object();
   std::vector<std::string> probes;
   for (int i = 1; i <= simulation.system().bridge().span_count(); ++i) probes.push_back(fmt::format("span{}.mid", i));
@@ -71,7 +84,8 @@ nlohmann::ordered_json make_summary(const Simulation& simulation, const RunResul
                        {"mode_switches", c.mode_switches}};
   summary["units"] = {{"uz_max", "m"}, {"uy_max", "m"}, {"az_max", "m/s^2"}, {"ay_max", "m/s^2"}, {"wall_s", "s"},
                       {"sperling_vertical", "-"}, {"sperling_lateral", "-"}, {"aw_vertical", "m/s^2"},
-                      {"aw_lateral", "m/s^2"}, {"window_s", "s"}};
+                      {"aw_lateral", "m/s^2"}, {"window_s", "s"}, {"modes_up_to_hz", "Hz"},
+                      {"highest_mode_hz", "Hz"}};
   return summary;
 }
 
@@ -93,6 +107,10 @@ void write_results(const std::filesystem::path& dir, const RunResult& result, co
 void print_summary(std::ostream& out, const nlohmann::ordered_json& summary) {
   fmt::print(out, "scenario {}  ({:.3f} s simulated, output {} Hz)\n", summary["scenario"]["name"].get<std::string>(),
              summary["scenario"]["duration_s"].get<double>(), summary["scenario"]["output_rate_hz"].get<double>());
+  if (const auto& model = summary["bridge_model"]; model["reduction"] == "modal")
+    fmt::print(out, "bridge reduced: {} modes up to {:g} Hz and {} static corrections, {} coordinates for {} unknowns\n",
+               model["modes"].get<int>(), model["modes_up_to_hz"].get<double>(), model["correction_vectors"].get<int>(),
+               model["coordinates"].get<long>(), model["unknowns"].get<long>());
   fmt::print(out, "\n{:<14}{:>14}{:>14}{:>14}{:>14}\n", "bridge", "uz_max (mm)", "uy_max (mm)", "az_max (m/s2)",
              "ay_max (m/s2)");
   for (const auto& [probe, values] : summary["bridge"].items())

@@ -84,7 +84,7 @@ def settings(args):
         wanted = [m.strip() for m in args.methods.split(",")]
         out = [s for s in out if any(s["method"] == m for m in wanted)]
     for s in out:
-        s["sets"] += args.extra_set
+        s["sets"] += args.extra_set + args.model_set
     return out
 
 
@@ -222,6 +222,9 @@ def main():
     parser.add_argument("--rtols", default=None, help="comma-separated relative tolerances (instead of the sweep's)")
     parser.add_argument("--extra-set", action="append", default=[],
                         help="a further --set KEY=VALUE for every swept run (not the references), e.g. solver.linear_solver=full")
+    parser.add_argument("--model-set", action="append", default=[],
+                        help="a --set KEY=VALUE for every run, the references included: another discrete model, "
+                             "e.g. bridge.reduction=modal")
     args = parser.parse_args()
     if args.quick:
         args.ref_rtol = 1e-7
@@ -237,7 +240,7 @@ def main():
     ref_rows = []
     for role, name in (("reference", "ida"), ("check", "arkode")):
         s = dict(method=f"{role}: {name} rtol={args.ref_rtol:g}", sweep="rtol", value=args.ref_rtol,
-                 sets=[f"solver.name={name}"] + tolerances(args.ref_rtol, args))
+                 sets=[f"solver.name={name}"] + tolerances(args.ref_rtol, args) + args.model_set)
         wp.log(f"{s['method']} ...")
         summary, failure, out = run(args, s, work, reuse=True)
         if failure:

@@ -1,8 +1,9 @@
 #pragma once
 // A reduced bridge: the finite-element bridge's motion in a few generalised coordinates,
 // u = B q, with B its natural modes up to a cutoff frequency and static correction vectors
-// (docs/theory.md §3.5). The tyres read the surface through smooth fields along each span,
-// so that the contact forces have no kinks where a tyre passes from one element to the next.
+// (docs/theory.md §3, "Reduced bridge"). The tyres read the surface through smooth fields
+// along each span, so that the contact forces have no kinks where a tyre passes from one
+// element to the next.
 
 #include <memory>
 #include <stdexcept>

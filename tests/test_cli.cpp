@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <vector>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -85,6 +86,26 @@ TEST(Cli, BadInputExitsWithTwoAndWritesNothing) {
   EXPECT_EQ(missing.exit_code, 2);
   EXPECT_NE(missing.stderr_text.find("/nonexistent/scenario.toml"), std::string::npos);
   EXPECT_EQ(monovbi("run").exit_code, 2);  // a missing argument is bad input too
+}
+
+// The reduced bridge's keys: one line naming the key, exit 2, nothing written.
+TEST(Cli, BadReductionInputIsRefused) {
+  const fs::path out = fresh_dir("bad-reduction");
+  const std::vector<std::pair<std::string, std::string>> cases{
+      {"--set bridge.reduction=spectral", "bridge.reduction"},
+      {"--set bridge.reduction=modal --set bridge.modes_up_to=0", "bridge.modes_up_to"},
+      {"--set bridge.reduction=modal --set bridge.modes_up_to=-5", "bridge.modes_up_to"},
+      {"--set bridge.reduction=modal --set bridge.modes_up_to=1", "bridge.modes_up_to = 1: no mode at or below 1 Hz"},
+      {"--set bridge.modes_up_to=60", "bridge.modes_up_to"},
+      {"--set bridge.reduction=modal --set bridge.correction_points=-1", "bridge.correction_points"},
+      {"--set bridge.reduction=modal --set bridge.rigid=true", "bridge.reduction"}};
+  for (const auto& [defect, key] : cases) {
+    const Outcome o = monovbi("run " + kScenario + " " + defect + " --out " + out.string());
+    EXPECT_EQ(o.exit_code, 2) << defect;
+    EXPECT_EQ(std::count(o.stderr_text.begin(), o.stderr_text.end(), '\n'), 1) << o.stderr_text;
+    EXPECT_NE(o.stderr_text.find(key), std::string::npos) << o.stderr_text;
+    EXPECT_FALSE(fs::exists(out)) << defect;
+  }
 }
 
 TEST(Cli, SolverFailureExitsWithThreeNamingTimeAndFlag) {
