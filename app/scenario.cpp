@@ -440,6 +440,11 @@ void read_solver(KeyReader& keys, IntegratorOptions& solver) {
       keys.fail("solver.linear_solver", fmt::format("unknown linear solver '{}' (expected schur or full)", *linear));
     solver.linear_solver = *linear;
   }
+  if (auto policy = keys.optional_string("solver.at_breakpoints")) {
+    if (*policy != "restart" && *policy != "continue")
+      keys.fail("solver.at_breakpoints", "must be \"restart\" or \"continue\"");
+    solver.at_breakpoints = *policy;
+  }
   if (auto n = keys.optional_integer("solver.max_steps")) {
     if (*n < 1) keys.fail("solver.max_steps", "must be a positive integer");
     solver.max_steps = *n;

@@ -119,8 +119,19 @@ CoupledSystem::CoupledSystem(std::shared_ptr<const Bridge> bridge, VehicleModel 
 }
 
 void CoupledSystem::surface_row(double s, const SectionPoint& point, SurfaceRow& row) const {
-  if (reduced_) reduced_->surface_row(s, point, row);
-  else row.assign(bridge_->interpolate(s, point));
+  if (!reduced_) return row.assign(bridge_->interpolate(s, point));
+  // Tyres on one axle or one bogie side share stations: the fields are evaluated once per
+  // station and time (kinematics() starts each time with none).
+  Kinematics& now = kinematics_;
+  auto& fields = now.fields;
+  std::size_t f = 0;
+  while (f < now.fields_used && fields[f].station != s) ++f;
+  if (f == now.fields_used) {
+    if (fields.size() == f) fields.emplace_back();
+    reduced_->fields_at(s, fields[f]);
+    ++now.fields_used;
+  }
+  reduced_->surface_row(fields[f], point, row);
 }
 
 void CoupledSystem::contact_row(std::size_t k, double t, SurfaceRow& row) const {
@@ -143,6 +154,7 @@ const CoupledSystem::Kinematics& CoupledSystem::kinematics(double t) const {
   Kinematics& now = kinematics_;
   if (t == now.t) return now;
   now.t = std::numeric_limits<double>::quiet_NaN();  // invalid until complete
+  now.fields_used = 0;
   const std::size_t contacts = vehicle_.contacts.size(), tyres = vehicle_.rolling_tyres.size();
   now.rows.resize(contacts);
   now.offsets.resize(contacts);

@@ -110,6 +110,8 @@ class CoupledSystem final : public SecondOrderSystem {
     std::vector<RollingRows> rolling;                // per rolling tyre: rolling_rows
     std::vector<double> frame_turn;                  // per rolling tyre: κ·lever at its body, rad
     std::vector<TrackGeometry> bodies;               // per curving body, at its station
+    std::vector<ReducedBridge::StationFields> fields;  // reduced bridge: per distinct station
+    std::size_t fields_used = 0;
   };
   /// The kinematics at time t, recomputed only when t differs from the last call's.
   [[nodiscard]] const Kinematics& kinematics(double t) const;

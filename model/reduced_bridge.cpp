@@ -192,17 +192,20 @@ void ReducedBridge::build_splines() {
 }
 
 void ReducedBridge::surface_row(double s, const SectionPoint& point, SurfaceRow& row) const {
+  StationFields fields;
+  fields_at(s, fields);
+  surface_row(fields, point, row);
+}
+
+void ReducedBridge::fields_at(double s, StationFields& fields) const {
   const Index m = unknowns();
-  row.support = 0;
-  row.first = 0;
-  if (static_cast<Index>(row.unknown.size()) != m) {
-    row.unknown.resize(static_cast<std::size_t>(m));
-    for (Index j = 0; j < m; ++j) row.unknown[static_cast<std::size_t>(j)] = j;
-  }
-  row.value.assign(static_cast<std::size_t>(m), 0.0);
-  row.slope.assign(static_cast<std::size_t>(m), 0.0);
+  const auto size = static_cast<std::size_t>(kChannels * m);
+  fields.station = s;
+  fields.value.resize(size);
+  fields.slope.resize(size);
   const Bridge& bridge = *bridge_;
-  if (!(s >= 0.0 && s <= bridge.length())) return;  // the rigid approach track
+  fields.on_bridge = s >= 0.0 && s <= bridge.length();
+  if (!fields.on_bridge) return;  // the rigid approach track
 
   // The span whose [start, end) holds s (the bridge's end belongs to the last), as the
   // finite-element rows take it.
@@ -215,25 +218,41 @@ void ReducedBridge::surface_row(double s, const SectionPoint& point, SurfaceRow&
   const double B = x - k, A = 1 - B;
   const double C = (A * A * A - A) * h * h / 6, D = (B * B * B - B) * h * h / 6;
   const double dA = -1 / h, dB = 1 / h, dC = -(3 * A * A - 1) * h / 6, dD = (3 * B * B - 1) * h / 6;
+  const Index columns = kChannels * m;
+  const double* y0 = &splines_[static_cast<std::size_t>((span * (N + 1) + k) * 2 * columns)];
+  const double* m0 = y0 + columns;
+  const double* y1 = y0 + 2 * columns;
+  const double* m1 = y1 + columns;
+  double* value = fields.value.data();
+  double* slope = fields.slope.data();
+  for (Index i = 0; i < columns; ++i) {
+    value[i] = A * y0[i] + B * y1[i] + C * m0[i] + D * m1[i];
+    slope[i] = dA * y0[i] + dB * y1[i] + dC * m0[i] + dD * m1[i];
+  }
+}
+
+void ReducedBridge::surface_row(const StationFields& fields, const SectionPoint& point, SurfaceRow& row) const {
+  const Index m = unknowns();
+  row.support = 0;
+  row.first = 0;
+  if (static_cast<Index>(row.unknown.size()) != m) {
+    row.unknown.resize(static_cast<std::size_t>(m));
+    for (Index j = 0; j < m; ++j) row.unknown[static_cast<std::size_t>(j)] = j;
+  }
+  row.value.assign(static_cast<std::size_t>(m), 0.0);
+  row.slope.assign(static_cast<std::size_t>(m), 0.0);
+  if (!fields.on_bridge) return;  // every weight zero: the row's unknowns never change
   // d·(u + θ × r) in the section frame: d_y (uy − θx r_z) + d_z (uz + θx r_y).
   const std::array<double, kChannels> weight{point.direction_y, point.direction_z,
                                              point.direction_z * point.offset_y - point.direction_y * point.offset_z};
-  const Index columns = kChannels * m;
-  const double* left = &splines_[static_cast<std::size_t>((span * (N + 1) + k) * 2 * columns)];
-  const double* right = left + 2 * columns;
   double* value = row.value.data();
   double* slope = row.slope.data();
   for (int c = 0; c < kChannels; ++c) {
-    if (weight[c] == 0.0) continue;
-    const double* y0 = left + c * m;
-    const double* y1 = right + c * m;
-    const double* m0 = left + columns + c * m;
-    const double* m1 = right + columns + c * m;
     const double w = weight[c];
-    for (Index j = 0; j < m; ++j) {
-      value[j] += w * (A * y0[j] + B * y1[j] + C * m0[j] + D * m1[j]);
-      slope[j] += w * (dA * y0[j] + dB * y1[j] + dC * m0[j] + dD * m1[j]);
-    }
+    if (w == 0.0) continue;
+    const double* field = fields.value.data() + c * m;
+    const double* field_slope = fields.slope.data() + c * m;
+    for (Index j = 0; j < m; ++j) value[j] += w * field[j], slope[j] += w * field_slope[j];
   }
 }
 

@@ -59,6 +59,17 @@ class ReducedBridge {
   /// span, with the nodal rotations as end slopes). Off the bridge every term is zero, so
   /// that the row's unknowns never change.
   void surface_row(double s, const SectionPoint& point, SurfaceRow& row) const;
+
+  /// The girder's three fields at one station — lateral uy, vertical uz, twist θx, each over
+  /// every coordinate — and their slopes: what every section point at that station reads.
+  struct StationFields {
+    double station = 0.0;
+    bool on_bridge = false;
+    std::vector<double> value, slope;  // [channel·n + j], n = unknowns()
+  };
+  void fields_at(double s, StationFields& fields) const;
+  /// surface_row() from the fields at its station (several tyres share a station).
+  void surface_row(const StationFields& fields, const SectionPoint& point, SurfaceRow& row) const;
   /// A finite-element row (over the full bridge's unknowns) over the coordinates instead:
   /// exactly the reading of the recovered displacement B q, for the outputs.
   [[nodiscard]] SurfaceRow project(const AxisInterpolation& full) const;

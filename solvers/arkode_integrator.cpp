@@ -244,7 +244,8 @@ class ArkodeIntegrator final : public Integrator {
         system, u0, v0, output_times, observe, options_.max_steps, form_,
         [this](CallbackState& state, const InitialState& start) -> std::unique_ptr<Stepper> {
           return std::make_unique<ArkodeStepper>(state, options_, table_.get(), start);
-        });
+        },
+        options_.at_breakpoints == "restart");
   }
 
  private:

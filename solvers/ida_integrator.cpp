@@ -138,7 +138,8 @@ class IdaIntegrator final : public Integrator {
         system, u0, v0, output_times, observe, options_.max_steps, form_,
         [this](CallbackState& state, const InitialState& start) -> std::unique_ptr<Stepper> {
           return std::make_unique<IdaStepper>(state, options_, start);
-        });
+        },
+        options_.at_breakpoints == "restart");
   }
 
  private:

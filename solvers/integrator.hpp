@@ -28,6 +28,9 @@ struct IntegratorOptions {
   long max_steps = 100000000;         ///< adaptive steps allowed over the whole run
   int max_order = 5;                  ///< highest BDF order IDA may use, 1–5
   std::string linear_solver = "schur";  ///< ida, arkode: Newton systems on n unknowns (schur) or 2n (full)
+  /// ida, arkode at a breakpoint of the forcing: "restart" (discard the history, start again
+  /// at order 1) or "continue" (stop there, keep the history; the error test takes the jump).
+  std::string at_breakpoints = "restart";
 };
 
 /// The absolute tolerances a scenario gets when it gives only rtol: atol = max(kAtolPerRtol·rtol,

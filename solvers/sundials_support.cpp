@@ -484,12 +484,13 @@ std::vector<double> breakpoints_inside(const SecondOrderSystem& system, double t
 class OutputLoop {
  public:
   OutputLoop(CallbackState& state, Stepper& stepper, std::vector<double> stops, double t_end,
-             long max_steps)
+             long max_steps, bool restart_at_breakpoints)
       : state_(state),
         stepper_(stepper),
         stops_(std::move(stops)),
         t_end_(t_end),
-        max_steps_(max_steps) {}
+        max_steps_(max_steps),
+        restart_at_breakpoints_(restart_at_breakpoints) {}
 
   /// Sets the first segment, which begins at t0, not at a breakpoint.
   void begin(double t0) {
@@ -542,12 +543,19 @@ class OutputLoop {
 
   /// The forcing is not smooth at a breakpoint: the method's history is discarded there and
   /// the accelerations are taken from the equations of motion on the far side.
+  /// Without restarts, the method only stops there (it never steps across), keeps its
+  /// history and evaluates the far side from then on, unless a mode changes.
   void restart_at(double stop, const Vector& u, const Vector& v, Vector& a) {
     enter_segment(stop, true);
     // A switching function may jump across zero at a breakpoint (a slope that changes
     // between spans enters ġ); root finding sees only crossings inside a step.
-    if (modes_from_signs(state_.system, state_.segment.evaluation_time(stop), u, v, ModeUpdate::changed, modes_))
-      ++state_.mode_switches;
+    const bool switched =
+        modes_from_signs(state_.system, state_.segment.evaluation_time(stop), u, v, ModeUpdate::changed, modes_);
+    if (switched) ++state_.mode_switches;
+    if (!switched && !restart_at_breakpoints_) {
+      stepper_.set_stop_time(state_.segment.end());
+      return;
+    }
     accelerations_from_equations_of_motion(state_.system, state_.segment.evaluation_time(stop), u,
                                            v, a);
     stepper_.restart(stop, u, v, a);
@@ -560,6 +568,7 @@ class OutputLoop {
   std::size_t next_stop_ = 0;
   double t_end_;
   long max_steps_;
+  bool restart_at_breakpoints_;
   ModeScratch modes_;
   Vector a_;
 };
@@ -578,7 +587,7 @@ SolverCounters total_counters(const Stepper& stepper, const CallbackState& state
 SolverCounters integrate_in_segments(const SecondOrderSystem& system, const Vector& u0,
                                      const Vector& v0, const std::vector<double>& output_times,
                                      const Observer& observe, long max_steps, NewtonForm form,
-                                     const StepperFactory& make_stepper) {
+                                     const StepperFactory& make_stepper, bool restart_at_breakpoints) {
   Stopwatch clock;
   require_valid_times(output_times);
   require_state_sizes(system, u0, v0);
@@ -599,7 +608,7 @@ SolverCounters integrate_in_segments(const SecondOrderSystem& system, const Vect
   Context context;  // outlives everything below
   CallbackState state(system, context.get(), form);
   const std::unique_ptr<Stepper> stepper = make_stepper(state, {t0, u, v, a});
-  OutputLoop loop(state, *stepper, breakpoints_inside(system, t0, t_end), t_end, max_steps);
+  OutputLoop loop(state, *stepper, breakpoints_inside(system, t0, t_end), t_end, max_steps, restart_at_breakpoints);
   loop.begin(t0);
   for (std::size_t k = 1; k < output_times.size(); ++k) {
     loop.advance_to(output_times[k], u, v, a);

@@ -371,11 +371,11 @@ using StepperFactory =
     std::function<std::unique_ptr<Stepper>(CallbackState& state, const InitialState& start)>;
 
 /// Integrates from (u0, v0) at output_times.front() through every output time, stopping and
-/// restarting at each of system.breakpoints(); reports (t, u, v, a) with a from the equations
+/// (unless restart_at_breakpoints is false) restarting at each of system.breakpoints(); reports (t, u, v, a) with a from the equations
 /// of motion. The step budget max_steps covers the whole run. wall_s excludes the observer.
 SolverCounters integrate_in_segments(const SecondOrderSystem& system, const Vector& u0,
                                      const Vector& v0, const std::vector<double>& output_times,
                                      const Observer& observe, long max_steps, NewtonForm form,
-                                     const StepperFactory& make_stepper);
+                                     const StepperFactory& make_stepper, bool restart_at_breakpoints = true);
 
 }  // namespace monovbi::sundials_support
