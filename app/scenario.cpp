@@ -330,12 +330,7 @@ void read_reduction(KeyReader& keys, Scenario& scenario) {
   if (kind != "none" && kind != "modal") keys.fail("bridge.reduction", "must be \"none\" or \"modal\"");
   const auto cutoff = keys.optional_number("bridge.modes_up_to", "Hz");
   const auto points = keys.optional_integer("bridge.correction_points");
-  if (kind == "none") {
-    for (const char* key : {"bridge.modes_up_to", "bridge.correction_points"})
-      if (keys.find(key)) keys.fail(key, "applies only with bridge.reduction = \"modal\"");
-    return;
-  }
-  if (scenario.rigid_bridge)
+  if (kind == "modal" && scenario.rigid_bridge)
     keys.fail("bridge.reduction", "a rigid bridge (bridge.rigid = true) has nothing to reduce");
   ReductionSpec spec;
   if (cutoff) {
@@ -346,7 +341,9 @@ void read_reduction(KeyReader& keys, Scenario& scenario) {
     if (*points < 0 || *points > 50) keys.fail("bridge.correction_points", "must be an integer from 0 to 50");
     spec.correction_points = static_cast<int>(*points);
   }
-  scenario.reduction = spec;
+  // With "none" the reduction's keys are checked but unused, so that a scenario written for
+  // the reduced bridge runs the finite-element one with only bridge.reduction = "none".
+  if (kind == "modal") scenario.reduction = spec;
 }
 
 void read_vehicle(KeyReader& keys, VehicleSpec& vehicle) {

@@ -30,7 +30,7 @@ struct IntegratorOptions {
   std::string linear_solver = "schur";  ///< ida, arkode: Newton systems on n unknowns (schur) or 2n (full)
   /// ida, arkode at a breakpoint of the forcing: "restart" (discard the history, start again
   /// at order 1) or "continue" (stop there, keep the history; the error test takes the jump).
-  std::string at_breakpoints = "restart";
+  std::string at_breakpoints = "continue";
 };
 
 /// The absolute tolerances a scenario gets when it gives only rtol: atol = max(kAtolPerRtol·rtol,

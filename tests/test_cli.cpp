@@ -96,7 +96,7 @@ TEST(Cli, BadReductionInputIsRefused) {
       {"--set bridge.reduction=modal --set bridge.modes_up_to=0", "bridge.modes_up_to"},
       {"--set bridge.reduction=modal --set bridge.modes_up_to=-5", "bridge.modes_up_to"},
       {"--set bridge.reduction=modal --set bridge.modes_up_to=1", "bridge.modes_up_to = 1: no mode at or below 1 Hz"},
-      {"--set bridge.modes_up_to=60", "bridge.modes_up_to"},
+      {"--set bridge.modes_up_to=inf", "bridge.modes_up_to"},
       {"--set bridge.reduction=modal --set bridge.correction_points=-1", "bridge.correction_points"},
       {"--set bridge.reduction=modal --set bridge.rigid=true", "bridge.reduction"}};
   for (const auto& [defect, key] : cases) {

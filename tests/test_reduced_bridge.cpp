@@ -164,16 +164,39 @@ TEST(ReducedBridge, CoupledTangentIsTheDerivativeOfTheResidual) {
 // its irregularity, at the default cutoff.
 TEST(ReducedBridge, OneCarAgreesWithTheFullModel) {
   const std::vector<std::string> common{"vehicle.cars=1", "solver.name=newmark-staggered", "solver.dt=1e-3"};
-  std::vector<std::string> modal = common;
+  std::vector<std::string> full = common, modal = common;
+  full.push_back("bridge.reduction=\"none\"");
   modal.push_back("bridge.reduction=\"modal\"");
-  const RunResult full = run_scenario("jiaoxin.toml", common), reduced = run_scenario("jiaoxin.toml", modal);
+  const RunResult full_run = run_scenario("jiaoxin.toml", full), reduced = run_scenario("jiaoxin.toml", modal);
   const double end = 1e9;
   for (const char* column : {"span2.mid.az", "span2.mid.ay", "span2.mid.uz", "span2.mid.uy", "car1.az", "car1.ay"}) {
-    const double peak_full = max_abs(column_until(full.history, column, end));
+    const double peak_full = max_abs(column_until(full_run.history, column, end));
     const double peak_reduced = max_abs(column_until(reduced.history, column, end));
     EXPECT_NEAR(peak_reduced / peak_full, 1.0, 0.01) << column;
   }
 }
+
+// At a span joint the tyres' damping forces jump a little (docs/integrators.md): stopping
+// there and keeping the method's history gives the restarted run's peaks to well within the
+// tolerance, with fewer Jacobians (a restart discards the saved one).
+class ContinuingAtBreakpoints : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(ContinuingAtBreakpoints, AgreesWithRestarting) {
+  const std::vector<std::string> common{"vehicle.cars=1", "bridge.reduction=\"modal\"", "solver.name=" + GetParam(),
+                                        "solver.rtol=1e-5"};
+  std::vector<std::string> restart = common, keep = common;
+  restart.push_back("solver.at_breakpoints=\"restart\"");
+  keep.push_back("solver.at_breakpoints=\"continue\"");
+  const RunResult restarted = run_scenario("jiaoxin.toml", restart), continued = run_scenario("jiaoxin.toml", keep);
+  for (const char* column : {"span2.mid.az", "span2.mid.ay", "car1.az", "car1.ay"}) {
+    const double a = max_abs(column_until(restarted.history, column, 1e9));
+    const double b = max_abs(column_until(continued.history, column, 1e9));
+    EXPECT_NEAR(b / a, 1.0, 2e-3) << column;
+  }
+  EXPECT_LT(continued.counters.jacobian_evaluations, restarted.counters.jacobian_evaluations);
+}
+
+INSTANTIATE_TEST_SUITE_P(Adaptive, ContinuingAtBreakpoints, ::testing::Values("ida", "arkode"));
 
 TEST(ReducedBridge, YangYauMatchesPublishedPeaks) {
   const RunResult r = run_scenario("yang-yau.toml", {"bridge.reduction=\"modal\""});
