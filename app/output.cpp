@@ -55,7 +55,9 @@ nlohmann::ordered_json make_summary(const Simulation& simulation, const RunResul
                      {"az_max", h.max_abs(probe + ".az")}, {"ay_max", h.max_abs(probe + ".ay")}};
   nlohmann::ordered_json& vehicles = summary["vehicles"] = nlohmann::ordered_json::object();
   for (const VehicleBody& body : simulation.system().vehicle().bodies)
-    vehicles[body.name] = {{"az_max", h.max_abs(body.name + ".az")}, {"ay_max", h.max_abs(body.name + ".ay")}};
+    vehicles[body.name] = {{"az_max", h.max_abs(body.name + ".az")}, {"ay_max", h.max_abs(body.name + ".ay")},
+                           {"uz_max", h.max_abs(body.name + ".uz")}, {"uy_max", h.max_abs(body.name + ".uy")},
+                           {"roll_max", h.max_abs(body.name + ".roll")}};
   if (!result.tyres.columns.empty()) {
     nlohmann::ordered_json& tyres = summary["tyres"] = nlohmann::ordered_json::object();
     for (std::size_t j = 1; j < result.tyres.columns.size(); ++j) {
@@ -84,7 +86,7 @@ nlohmann::ordered_json make_summary(const Simulation& simulation, const RunResul
                        {"mode_switches", c.mode_switches}};
   summary["units"] = {{"uz_max", "m"}, {"uy_max", "m"}, {"az_max", "m/s^2"}, {"ay_max", "m/s^2"}, {"wall_s", "s"},
                       {"sperling_vertical", "-"}, {"sperling_lateral", "-"}, {"aw_vertical", "m/s^2"},
-                      {"aw_lateral", "m/s^2"}, {"window_s", "s"}, {"modes_up_to_hz", "Hz"},
+                      {"aw_lateral", "m/s^2"}, {"window_s", "s"}, {"roll_max", "rad"}, {"modes_up_to_hz", "Hz"},
                       {"highest_mode_hz", "Hz"}};
   return summary;
 }
@@ -126,9 +128,12 @@ void print_summary(std::ostream& out, const nlohmann::ordered_json& summary) {
                which);
   }
   if (!summary["vehicles"].empty()) {
-    fmt::print(out, "\n{:<14}{:>14}{:>14}\n", "vehicle", "az_max (m/s2)", "ay_max (m/s2)");
+    fmt::print(out, "\n{:<14}{:>14}{:>14}{:>14}{:>14}{:>15}\n", "vehicle", "az_max (m/s2)", "ay_max (m/s2)",
+               "uz_max (mm)", "uy_max (mm)", "roll_max (mrad)");
     for (const auto& [body, values] : summary["vehicles"].items())
-      fmt::print(out, "{:<14}{:>14.4f}{:>14.4f}\n", body, values["az_max"].get<double>(), values["ay_max"].get<double>());
+      fmt::print(out, "{:<14}{:>14.4f}{:>14.4f}{:>14.4f}{:>14.4f}{:>15.4f}\n", body, values["az_max"].get<double>(),
+                 values["ay_max"].get<double>(), 1e3 * values["uz_max"].get<double>(),
+                 1e3 * values["uy_max"].get<double>(), 1e3 * values["roll_max"].get<double>());
   }
   if (summary.contains("comfort")) print_comfort(out, summary["comfort"]);
   const auto& s = summary["solver"];

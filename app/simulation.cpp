@@ -180,6 +180,13 @@ void Simulation::add_probes() {
       const Source source = unknown < 0 ? Source::none : Source::unknown;
       probes_.push_back({body.name + suffix, Quantity::acceleration, source, {}, unknown < 0 ? -1 : v0 + unknown});
     }
+    // Displacements relative to the track frame at the body's station (its equilibrium on a
+    // rigid, smooth track): the paper's VVD and LVD, and the roll.
+    for (auto [suffix, unknown] :
+         {std::pair{".uz", body.vertical}, std::pair{".uy", body.lateral}, std::pair{".roll", body.roll}}) {
+      const Source source = unknown < 0 ? Source::none : Source::unknown;
+      probes_.push_back({body.name + suffix, Quantity::displacement, source, {}, unknown < 0 ? -1 : v0 + unknown});
+    }
     for (const VehicleBody::Point& point : body.points)
       for (const auto& [suffix, local] : {std::pair{".az", &point.vertical}, std::pair{".ay", &point.lateral}}) {
         Probe probe{body.name + "." + point.name + suffix, Quantity::acceleration, Source::combination};

@@ -149,7 +149,7 @@ VehicleModel make_monorail_train(const std::vector<MonorailCarParameters>& cars,
     b.vehicle.curving_bodies.push_back({body, body_offset, M, body_mass[kRoll], body_mass[kYaw],
                                         axis_depth + p.body_cg_height});
     const std::string car_name = fmt::format("car{}", k + 1);
-    VehicleBody reported{car_name, body + kVertical, body + kLateral};
+    VehicleBody reported{car_name, body + kVertical, body + kLateral, body + kRoll};
     for (int j = 0; j < 2; ++j) {  // the floor above each bogie
       const double x = j == 0 ? p.bogie_half_distance : -p.bogie_half_distance, c = p.floor_height - p.body_cg_height;
       const auto vertical = point_weights(x, 0.0, c, 0, 1), lateral = point_weights(x, 0.0, c, 1, 0);

@@ -75,8 +75,9 @@ struct CurvingBody {
 /// unknowns of its vertical and lateral motion at the centre of gravity, −1 if it has none.
 struct VehicleBody {
   std::string name;
-  Index vertical = -1;
+  Index vertical = -1;  ///< its unknowns (−1: none): vertical and lateral displacement (m) at the CG
   Index lateral = -1;
+  Index roll = -1;      ///< rad, about the track's tangent
   /// Further points of the body whose accelerations are reported as {name}.{point}.az/.ay
   /// (the floor above each bogie): weights over the vehicle's unknowns.
   struct Point {

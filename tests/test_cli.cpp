@@ -61,7 +61,7 @@ TEST(Cli, RunWritesTheOutputContract) {
   std::ifstream history(out / "history.csv");
   std::string header;
   std::getline(history, header);
-  EXPECT_EQ(header, "t,span1.mid.uz,span1.mid.uy,span1.mid.az,span1.mid.ay,car1.az,car1.ay");
+  EXPECT_EQ(header, "t,span1.mid.uz,span1.mid.uy,span1.mid.az,span1.mid.ay,car1.az,car1.ay,car1.uz,car1.uy,car1.roll");
   std::ifstream summary_file(out / "summary.json");
   const auto summary = nlohmann::json::parse(summary_file);
   for (const char* key : {"uz_max", "uy_max", "az_max", "ay_max"}) EXPECT_TRUE(summary["bridge"]["span1.mid"].contains(key));

@@ -72,3 +72,22 @@ TEST(YangYau, ArkodeTrapezoidEqualsNewmark) {
 
 }  // namespace
 }  // namespace monovbi
+
+namespace monovbi {
+namespace {
+
+// A car body's displacement relative to the track frame (the paper's VVD): the sprung mass
+// crawling (1 m/s) over the Yang & Yau span sits, at mid-span, on the static deflection
+// M g L³/(48 EI) = 2.206 mm, its spring carrying the same load as on a rigid track.
+TEST(VehicleDisplacements, CrawlingSprungMassFollowsTheStaticDeflection) {
+  const RunResult r = run_scenario("yang-yau.toml", {"vehicle.speed_kmh=3.6", "output.duration=12.5"});
+  const History& h = r.history;
+  const auto& last = h.rows.back();
+  ASSERT_NEAR(last[0], 12.5, 1e-9);
+  EXPECT_NEAR(last[h.column("car1.uz")] / -2.206e-3, 1.0, 0.005);
+  EXPECT_NEAR(last[h.column("car1.uz")], last[h.column("span1.mid.uz")], 0.005 * 2.206e-3);
+  EXPECT_EQ(max_abs(column_until(h, "car1.roll", 12.5)), 0.0);  // a point mass has no roll
+}
+
+}  // namespace
+}  // namespace monovbi
