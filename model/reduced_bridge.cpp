@@ -17,12 +17,12 @@ constexpr int kChannels = 3;  // lateral uy, vertical uz, twist θx
 constexpr std::array<int, kChannels> kChannelDof{1, 2, 3};
 
 /// The natural modes at or below `cutoff` Hz, ascending, found by asking for more until
-/// one lies above it.
-std::vector<Mode> modes_up_to(const Bridge& bridge, double cutoff) {
+/// one lies above it; at most `limit` of them.
+std::vector<Mode> modes_up_to(const Bridge& bridge, double cutoff, int limit, int corrections) {
   LowestModes lowest(bridge);
   const auto n = static_cast<int>(bridge.unknowns());
   for (int asked = 24;; asked *= 2) {
-    const int count = std::min({asked, n, kMaxModes});
+    const int count = std::min({asked, n, kMaxModes, limit + 1});
     std::vector<Mode> modes = lowest.lowest(count);
     const bool beyond = !modes.empty() && modes.back().frequency_hz > cutoff;
     if (beyond || count == n) {
@@ -32,9 +32,11 @@ std::vector<Mode> modes_up_to(const Bridge& bridge, double cutoff) {
                                          lowest.lowest(1).front().frequency_hz));
       return modes;
     }
-    if (count == kMaxModes)
-      throw ReductionError(fmt::format("more than {} modes at or below {:g} Hz (the most a reduction keeps)",
-                                       kMaxModes, cutoff));
+    if (count == kMaxModes || count == limit + 1)
+      throw ReductionError(fmt::format(
+          "more than {} modes at or below {:g} Hz beside {} correction vectors, over the {} coordinates a "
+          "reduction keeps (it pays on a few spans: use bridge.reduction = \"none\" for a long viaduct, or a "
+          "lower cutoff)", count - 1, cutoff, corrections, kMaxReducedCoordinates));
   }
 }
 
@@ -59,7 +61,14 @@ void ReducedBridge::build_basis(const ReductionSpec& spec) {
   const SparseMatrix& K = bridge.stiffness();
   const Index n = bridge.unknowns();
 
-  const std::vector<Mode> modes = modes_up_to(bridge, spec.modes_up_to);
+  const int corrections = 3 * spec.correction_points * bridge.span_count();
+  if (corrections >= kMaxReducedCoordinates)
+    throw ReductionError(fmt::format(
+        "{} correction vectors ({} spans × {} points × 3 loads) leave no room for modes within the {} coordinates a "
+        "reduction keeps (use bridge.reduction = \"none\" for a long viaduct, or fewer bridge.correction_points)",
+        corrections, bridge.span_count(), spec.correction_points, kMaxReducedCoordinates));
+  const std::vector<Mode> modes =
+      modes_up_to(bridge, spec.modes_up_to, kMaxReducedCoordinates - corrections, corrections);
   kept_modes_ = static_cast<int>(modes.size());
   Eigen::MatrixXd phi(n, kept_modes_);
   for (int j = 0; j < kept_modes_; ++j) {

@@ -30,9 +30,15 @@ class ReductionError : public std::invalid_argument {
   using std::invalid_argument::invalid_argument;
 };
 
+/// The most coordinates a reduction keeps: beyond a few hundred, its dense coupling costs
+/// more than the finite-element bridge's sparse one (docs/theory.md §3).
+inline constexpr int kMaxReducedCoordinates = 1000;
+
 class ReducedBridge {
  public:
-  /// Throws ReductionError when no mode lies at or below spec.modes_up_to.
+  /// Throws ReductionError when no mode lies at or below spec.modes_up_to, or when the modes
+  /// and correction vectors would exceed kMaxReducedCoordinates (found before the modes
+  /// beyond the bound are computed).
   ReducedBridge(std::shared_ptr<const Bridge> bridge, const ReductionSpec& spec);
 
   [[nodiscard]] const Bridge& bridge() const { return *bridge_; }

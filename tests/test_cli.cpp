@@ -98,7 +98,10 @@ TEST(Cli, BadReductionInputIsRefused) {
       {"--set bridge.reduction=modal --set bridge.modes_up_to=1", "bridge.modes_up_to = 1: no mode at or below 1 Hz"},
       {"--set bridge.modes_up_to=inf", "bridge.modes_up_to"},
       {"--set bridge.reduction=modal --set bridge.correction_points=-1", "bridge.correction_points"},
-      {"--set bridge.reduction=modal --set bridge.rigid=true", "bridge.reduction"}};
+      {"--set bridge.reduction=modal --set bridge.rigid=true", "bridge.reduction"},
+      {"--set bridge.reduction=modal --set bridge.correction_points=50 --set 'bridge.spans=[25.0, 25.0, 25.0, 25.0, "
+       "25.0, 25.0, 25.0]'",
+       "1050 correction vectors"}};
   for (const auto& [defect, key] : cases) {
     const Outcome o = monovbi("run " + kScenario + " " + defect + " --out " + out.string());
     EXPECT_EQ(o.exit_code, 2) << defect;
