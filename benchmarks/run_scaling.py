@@ -92,6 +92,10 @@ def run_once(args, point, frequencies, out):
         "solver.rtol": "1e-6",
         "solver.atol": "1e-10",
         "solver.atol_velocity": "1e-8",
+        "solver.at_breakpoints": "restart",
+        # The finite-element bridge unless asked: the reduced one keeps up to 1000 coordinates
+        # (about 50 spans of the default viaduct), which long viaducts exceed.
+        "bridge.reduction": args.reduction,
     }
     command = ["/usr/bin/time", "-v", str(args.binary), "run", str(args.scenario), "--quiet", "--out", str(out)]
     for key, value in sets.items():
@@ -287,6 +291,7 @@ def main():
     p.add_argument("--components", type=int, default=2500,
                    help="irregularity.components at every N: 100 spans need ≥ 2206 for a profile that does not repeat")
     p.add_argument("--repeats", type=int, default=3)
+    p.add_argument("--reduction", default="none", choices=["none", "modal"], help="bridge.reduction of every run")
     p.add_argument("--single-above", type=float, default=5.0,
                    help="points whose first run takes longer than this (s, process elapsed) run once")
     p.add_argument("--timeout", type=float, default=300.0, help="s per run")
