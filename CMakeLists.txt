@@ -13,9 +13,20 @@ option(MONOVBI_SANITIZE "Build with -fsanitize=address,undefined" OFF)
 option(MONOVBI_BUILD_TESTS "Build the unit and validation tests" ON)
 option(MONOVBI_SLOW_TESTS "Register the slower validation tests (label slow)" OFF)
 option(MONOVBI_BUILD_BENCHMARKS "Build the Google Benchmark micro-benchmarks" ON)
+option(MONOVBI_FUZZ "Build the libFuzzer targets in fuzz/ (clang; ASan and UBSan)" OFF)
 
 if(MONOVBI_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+if(MONOVBI_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "MONOVBI_FUZZ needs clang: -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  # Every library instrumented for coverage; the fuzz targets link libFuzzer's main.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
@@ -44,4 +55,7 @@ if(MONOVBI_BUILD_TESTS)
 endif()
 if(MONOVBI_BUILD_BENCHMARKS)
   add_subdirectory(benchmarks)
+endif()
+if(MONOVBI_FUZZ)
+  add_subdirectory(fuzz)
 endif()
