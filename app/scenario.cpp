@@ -1,4 +1,5 @@
 #include "app/scenario.hpp"
+#include "app/input_keys.hpp"
 #include "app/toml_file.hpp"
 
 #include "model/irregularity.hpp"
@@ -16,45 +17,6 @@ namespace monovbi {
 
 namespace {
 
-std::string render(const toml::node& node) {
-  std::ostringstream out;
-  if (const auto* s = node.as_string()) out << '"' << s->get() << '"';
-  else if (const auto* x = node.as_floating_point()) out << fmt::format("{}", x->get());  // shortest form
-  else node.visit([&out](const auto& n) { out << n; });
-  return out.str();
-}
-
-/// Levenshtein distance: insertions, deletions and substitutions.
-std::size_t edit_distance(std::string_view a, std::string_view b) {
-  std::vector<std::size_t> row(b.size() + 1);
-  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
-  for (std::size_t i = 1; i <= a.size(); ++i) {
-    std::size_t diagonal = row[0];
-    row[0] = i;
-    for (std::size_t j = 1; j <= b.size(); ++j) {
-      const std::size_t above = row[j];
-      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
-      diagonal = above;
-    }
-  }
-  return row[b.size()];
-}
-
-/// Whether `written` looks like a typo of `meant`: at most two edits, and at most a third of
-/// the name (short names such as E and G are too close to one another to tell).
-bool looks_like_typo(std::string_view written, std::string_view meant) {
-  if (written.size() < 3 || meant.size() < 3 || written == meant) return false;
-  const std::size_t distance = edit_distance(written, meant);
-  return distance <= 2 && 3 * distance <= std::max(written.size(), meant.size());
-}
-
-/// "a.b.c" → ("a.b", "c"); a top-level key has an empty parent.
-std::pair<std::string, std::string> split_key(const std::string& key) {
-  const std::size_t dot = key.rfind('.');
-  if (dot == std::string::npos) return {"", key};
-  return {key.substr(0, dot), key.substr(dot + 1)};
-}
-
 /// Reads keys from a parsed scenario, remembering which it read so that every other key
 /// can be rejected as unknown, and turning each bad value into a one-line ScenarioError.
 /// An unknown key that looks like a typo of a key read is named with that key: the one
@@ -64,24 +26,43 @@ class KeyReader {
   KeyReader(const toml::table& root, std::string file, std::set<std::string> overridden)
       : root_(root), file_(std::move(file)), overridden_(std::move(overridden)) {}
 
+  /// The node at key, or nullptr; a value where one of key's tables is meant is an error.
   [[nodiscard]] const toml::node* find(const std::string& key) {
     consumed_.insert(key);
+    for (std::size_t dot = key.find('.'); dot != std::string::npos; dot = key.find('.', dot + 1)) {
+      const std::string table = key.substr(0, dot);
+      const toml::node* node = root_.at_path(table).node();
+      if (!node) break;
+      if (!node->is_table()) fail_structure(table, *node, fmt::format("expected a table ([{}])", table));
+    }
     return root_.at_path(key).node();
+  }
+
+  /// "FILE:LINE: KEY = VALUE: problem", for a node of the wrong kind (a value where a table is
+  /// meant, or the reverse).
+  [[noreturn]] void fail_structure(const std::string& key, const toml::node& node, const std::string& problem) const {
+    const bool overridden = overridden_.count(key) != 0;
+    const std::string where = overridden ? file_ + " (--set)" : file_and_line(file_, node);
+    throw ScenarioError(fmt::format("{}: {} = {}: {}", where, key, render_value(node), problem), overridden ? key : "");
   }
 
   [[noreturn]] void fail(const std::string& key, const std::string& problem) const {
     const toml::node* node = root_.at_path(key).node();
     if (!node) reject_typo_of(key);
-    const std::string origin = overridden_.count(key) ? " (--set)" : "";
+    const bool overridden = overridden_.count(key) != 0;
+    const std::string origin = overridden ? " (--set)" : "";
+    const std::string set_key = overridden ? key : "";
     const bool composite = node && (node->is_table() || (node->is_array() && node->as_array()->is_array_of_tables()));
-    if (node && !composite) throw ScenarioError(fmt::format("{}{}: {} = {}: {}", file_, origin, key, render(*node), problem));
-    throw ScenarioError(fmt::format("{}{}: {}: {}", file_, origin, key, problem));
+    if (node && !composite)
+      throw ScenarioError(fmt::format("{}{}: {} = {}: {}", file_, origin, key, render_value(*node), problem), set_key);
+    throw ScenarioError(fmt::format("{}{}: {}: {}", file_, origin, key, problem), set_key);
   }
 
   /// A finite number (integer or float); `unit` only documents the error message.
   std::optional<double> optional_number(const std::string& key, const char* unit) {
     const toml::node* node = find(key);
     if (!node) return std::nullopt;
+    if (node->is_table()) fail_structure(key, *node, fmt::format("expected a number ({}), not a table", unit));
     if (!node->is_number()) fail(key, fmt::format("expected a number ({})", unit));
     const double value = node->value<double>().value();
     if (!std::isfinite(value)) fail(key, fmt::format("expected a finite number ({})", unit));
@@ -118,6 +99,7 @@ class KeyReader {
   std::optional<long> optional_integer(const std::string& key) {
     const toml::node* node = find(key);
     if (!node) return std::nullopt;
+    if (node->is_table()) fail_structure(key, *node, "expected an integer, not a table");
     if (!node->is_integer()) fail(key, "expected an integer");
     return static_cast<long>(node->value<std::int64_t>().value());
   }
@@ -125,6 +107,7 @@ class KeyReader {
   std::optional<std::string> optional_string(const std::string& key) {
     const toml::node* node = find(key);
     if (!node) return std::nullopt;
+    if (node->is_table()) fail_structure(key, *node, "expected a string, not a table");
     if (!node->is_string()) fail(key, "expected a string");
     return node->value<std::string>().value();
   }
@@ -133,6 +116,7 @@ class KeyReader {
     const toml::node* node = find(key);
     if (!node) return std::nullopt;
     const toml::array* array = node->as_array();
+    if (node->is_table()) fail_structure(key, *node, fmt::format("expected an array of numbers ({}), not a table", unit));
     if (!array) fail(key, fmt::format("expected an array of numbers ({})", unit));
     std::vector<double> values;
     for (const toml::node& item : *array) {
@@ -150,12 +134,22 @@ class KeyReader {
   void reject_unknown_in(const toml::table& table, const std::string& prefix) const {
     for (const auto& [name, node] : table) {
       const std::string key = prefix.empty() ? std::string(name.str()) : prefix + "." + std::string(name.str());
+      if (name.str().find_first_of(".[]") != std::string_view::npos)  // a quoted "a.b": no key has such a name
+        fail_unknown(key, node, "");
       if (const toml::table* sub = node.as_table()) {
+        if (sub->empty() && !is_known_table(key)) fail_unknown(key, node, nearest_read(key));
         reject_unknown_in(*sub, key);
       } else if (!consumed_.count(key)) {
-        fail_unknown(key, nearest_read(key));
+        fail_unknown(key, node, nearest_read(key));
       }
     }
+  }
+
+  /// Whether some key read lies in this table.
+  [[nodiscard]] bool is_known_table(const std::string& table) const {
+    const std::string prefix = table + ".";
+    const auto it = consumed_.lower_bound(prefix);
+    return it != consumed_.end() && it->starts_with(prefix);
   }
 
   /// The key read in the same table whose name looks most like key's, or "".
@@ -168,6 +162,12 @@ class KeyReader {
       if (read_parent != parent || !looks_like_typo(name, read_name)) continue;
       if (const std::size_t d = edit_distance(name, read_name); d < best_distance) best = read, best_distance = d;
     }
+    if (!best.empty()) return best;
+    // A misspelt table ([vehicel] speed = …): the whole dotted key against every key read.
+    for (const std::string& read : consumed_) {
+      if (!looks_like_typo(key, read)) continue;
+      if (const std::size_t d = edit_distance(key, read); d < best_distance) best = read, best_distance = d;
+    }
     return best;
   }
 
@@ -179,19 +179,18 @@ class KeyReader {
     if (!table) return;
     for (const auto& [other, node] : *table) {
       const std::string key = parent.empty() ? std::string(other.str()) : parent + "." + std::string(other.str());
-      if (!node.is_table() && !consumed_.count(key) && looks_like_typo(other.str(), name)) fail_unknown(key, missing);
+      if (!node.is_table() && !consumed_.count(key) && looks_like_typo(other.str(), name)) fail_unknown(key, node, missing);
     }
   }
 
   /// "FILE:LINE: KEY = VALUE: unknown key (did you mean SUGGESTION?)"; no line for a --set key.
-  [[noreturn]] void fail_unknown(const std::string& key, const std::string& suggestion) const {
-    const toml::node& node = *root_.at_path(key).node();
+  /// The node is passed, not looked up: a quoted key may hold dots or brackets ("a.b" = 1).
+  [[noreturn]] void fail_unknown(const std::string& key, const toml::node& node, const std::string& suggestion) const {
     const bool overridden = overridden_.count(key) != 0;
-    const std::string where = overridden ? file_ + " (--set)"
-                              : node.source().begin.line > 0 ? fmt::format("{}:{}", file_, node.source().begin.line)
-                                                             : file_;
-    const std::string hint = suggestion.empty() ? "see docs/scenario.md" : "did you mean " + suggestion + "?";
-    throw ScenarioError(fmt::format("{}: {} = {}: unknown key ({})", where, key, render(node), hint));
+    const std::string where = overridden ? file_ + " (--set)" : file_and_line(file_, node);
+    throw ScenarioError(fmt::format("{}: {} = {}: unknown key ({})", where, key, render_value(node),
+                                    did_you_mean(suggestion, "see docs/scenario.md")),
+                        overridden ? key : "");
   }
 
   const toml::table& root_;
@@ -592,7 +591,13 @@ Override parse_override(const std::string& assignment) {
   const auto eq = assignment.find('=');
   if (eq == std::string::npos || eq == 0)
     throw ScenarioError(fmt::format("--set {}: expected KEY=VALUE, e.g. vehicle.speed_kmh=50", assignment));
-  return {assignment.substr(0, eq), assignment.substr(eq + 1)};
+  const std::string key = assignment.substr(0, eq);
+  const bool bad_key = key.front() == '.' || key.back() == '.' || key.find("..") != std::string::npos ||
+                       key.find_first_of(" \t\"'[]{}#=") != std::string::npos;
+  if (bad_key)
+    throw ScenarioError(fmt::format("--set {}: '{}' is not a key (names joined by dots, e.g. vehicle.speed_kmh)",
+                                    assignment, key));
+  return {key, assignment.substr(eq + 1)};
 }
 
 Scenario load_scenario(const std::filesystem::path& file, const std::vector<Override>& overrides) {

@@ -19,6 +19,13 @@ namespace monovbi {
 class ScenarioError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
+  /// An error about the value of an overridden key (--set, a sweep's case): that key.
+  ScenarioError(const std::string& what, std::string overridden_key)
+      : std::runtime_error(what), overridden_key_(std::move(overridden_key)) {}
+  [[nodiscard]] const std::string& overridden_key() const { return overridden_key_; }
+
+ private:
+  std::string overridden_key_;
 };
 
 enum class VehicleType { moving_force, sprung_mass, monorail };

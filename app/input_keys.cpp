@@ -1,0 +1,90 @@
+#include "app/input_keys.hpp"
+
+#include <algorithm>
+#include <sstream>
+
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
+namespace monovbi {
+
+std::size_t edit_distance(std::string_view a, std::string_view b) {
+  // Optimal string alignment: the rows i-2, i-1 and i of the distance matrix.
+  std::vector<std::size_t> before(b.size() + 1), previous(b.size() + 1), row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) previous[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      row[j] = std::min({previous[j] + 1, row[j - 1] + 1, previous[j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1]) row[j] = std::min(row[j], before[j - 2] + 1);
+    }
+    std::swap(before, previous);
+    std::swap(previous, row);
+  }
+  return previous[b.size()];
+}
+
+bool looks_like_typo(std::string_view written, std::string_view meant) {
+  if (written.size() < 3 || meant.size() < 3 || written == meant) return false;
+  // Names far apart in length cannot be within two edits: skip the quadratic distance.
+  if (std::max(written.size(), meant.size()) - std::min(written.size(), meant.size()) > 2) return false;
+  const std::size_t distance = edit_distance(written, meant);
+  return distance <= 2 && 3 * distance <= std::max(written.size(), meant.size());
+}
+
+std::string nearest_name(std::string_view written, const std::vector<std::string>& candidates, bool unit_suffix) {
+  if (unit_suffix && written.size() >= 2)
+    for (const std::string& candidate : candidates)
+      if (candidate.size() > written.size() + 1 && candidate.starts_with(written) && candidate[written.size()] == '_')
+        return candidate;
+  std::string best;
+  std::size_t best_distance = std::string::npos;
+  for (const std::string& candidate : candidates) {
+    if (!looks_like_typo(written, candidate)) continue;
+    if (const std::size_t d = edit_distance(written, candidate); d < best_distance) best = candidate, best_distance = d;
+  }
+  return best;
+}
+
+std::pair<std::string, std::string> split_key(const std::string& key) {
+  const std::size_t dot = key.rfind('.');
+  if (dot == std::string::npos) return {"", key};
+  return {key.substr(0, dot), key.substr(dot + 1)};
+}
+
+std::string did_you_mean(const std::string& suggestion, const std::string& otherwise) {
+  return suggestion.empty() ? otherwise : "did you mean " + suggestion + "?";
+}
+
+std::string file_and_line(const std::string& file, const toml::node& node) {
+  const auto line = node.source().begin.line;
+  return line > 0 ? fmt::format("{}:{}", file, line) : file;
+}
+
+std::string render_value(const toml::node& node) {
+  if (const auto* s = node.as_string()) return '"' + s->get() + '"';
+  if (const auto* x = node.as_floating_point()) return fmt::format("{}", x->get());  // shortest form
+  if (node.is_table()) return "{…}";
+  if (const auto* a = node.as_array()) {
+    if (a->empty()) return "[]";
+    if (a->is_array_of_tables()) return "[[…]]";
+    std::vector<std::string> items;  // one line, each item as TOML writes it: [ 25.0, nan ]
+    for (const toml::node& item : *a) {
+      if (item.is_array() || item.is_table()) {
+        items.push_back(render_value(item));
+      } else {
+        std::ostringstream text;
+        item.visit([&text](const auto& n) { text << n; });
+        items.push_back(text.str());
+      }
+    }
+    return fmt::format("[ {} ]", fmt::join(items, ", "));
+  }
+  std::ostringstream out;
+  node.visit([&out](const auto& n) { out << n; });
+  std::string text = out.str();
+  std::replace(text.begin(), text.end(), '\n', ' ');
+  return text;
+}
+
+}  // namespace monovbi

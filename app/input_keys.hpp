@@ -1,0 +1,43 @@
+#pragma once
+// Naming what is wrong in an input file: edit distances between key names, so that an
+// unknown key that looks like a typo is reported with the key meant ("did you mean …?"),
+// and the "FILE:LINE" of a TOML node. Used by every reader of app/ (scenario, sweep,
+// validation file, measured records).
+
+#include <cstddef>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+#include <toml++/toml.h>
+
+namespace monovbi {
+
+/// Edit distance: insertions, deletions, substitutions and swaps of two neighbours.
+std::size_t edit_distance(std::string_view a, std::string_view b);
+
+/// Whether `written` looks like a typo of `meant`: at most two edits, and at most a third of
+/// the name (short names such as E and G are too close to one another to tell).
+bool looks_like_typo(std::string_view written, std::string_view meant);
+
+/// The candidate `written` looks most like a typo of, or "" when none does. With
+/// `unit_suffix`, a candidate that is `written` plus a unit suffix ("sampling_rate" for
+/// "sampling_rate_hz") counts as meant too.
+std::string nearest_name(std::string_view written, const std::vector<std::string>& candidates,
+                         bool unit_suffix = false);
+
+/// "a.b.c" → ("a.b", "c"); a top-level key has an empty parent.
+std::pair<std::string, std::string> split_key(const std::string& key);
+
+/// "did you mean SUGGESTION?" or, without a suggestion, `otherwise`.
+std::string did_you_mean(const std::string& suggestion, const std::string& otherwise);
+
+/// "FILE:LINE" where the node has a source line, else "FILE".
+std::string file_and_line(const std::string& file, const toml::node& node);
+
+/// A value as one short line for an error message: strings quoted, floats in shortest form,
+/// tables and arrays of tables as "{…}" and "[[…]]".
+std::string render_value(const toml::node& node);
+
+}  // namespace monovbi
