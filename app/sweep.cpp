@@ -1,4 +1,5 @@
 #include "app/sweep.hpp"
+#include "app/input_keys.hpp"
 #include "app/toml_file.hpp"
 
 #include <algorithm>
@@ -115,6 +116,13 @@ class SweepReader {
            fmt::format("key given twice (also in {} at line {})", it->second.place, it->second.line));
     if (!fresh && place != "case")
       fail(leaf.line, place + "." + leaf.key, fmt::format("key given twice (also at line {})", it->second.line));
+  }
+
+  /// Where a scenario key is set in the sweep file: ("grid", its line), or ("", 0) if nowhere.
+  [[nodiscard]] std::pair<std::string, std::size_t> owner_of(const std::string& key) const {
+    const auto it = owners_.find(key);
+    if (it == owners_.end()) return {"", 0};
+    return {it->second.place, it->second.line};
   }
 
   /// A non-empty array of values for one key.
@@ -250,7 +258,10 @@ SweepDefinition load_sweep(const std::filesystem::path& file) {
     } else if (key == "case") {
       read_cases(reader, node, dimensions);
     } else {
-      reader.fail(line_of(node), key, "unknown key (expected scenario, set, grid, paired, case; see docs/sweep.md)");
+      const std::string meant = nearest_name(key, {"scenario", "set", "grid", "paired", "case"});
+      reader.fail(line_of(node), key,
+                  "unknown key (" +
+                      did_you_mean(meant, "expected scenario, set, grid, paired, case; see docs/sweep.md") + ")");
     }
   }
   if (sweep.scenario.empty()) reader.fail(1, "scenario", "missing (required: the base scenario's path)");
@@ -280,6 +291,11 @@ SweepDefinition load_sweep(const std::filesystem::path& file) {
     try {
       (void)load_scenario(sweep.scenario, sweep.overrides(c));
     } catch (const ScenarioError& e) {
+      // An error about a key this file sets names the line that sets it.
+      const auto [place, line] = reader.owner_of(e.overridden_key());
+      if (line > 0)
+        throw ScenarioError(fmt::format("{}:{}: {}.{}: case {}: {}", file.string(), line, place, e.overridden_key(), c.id,
+                                        e.what()));
       throw ScenarioError(fmt::format("{}: case {}: {}", file.string(), c.id, e.what()));
     }
   }
