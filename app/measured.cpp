@@ -1,10 +1,13 @@
 #include "app/measured.hpp"
+#include "app/input_keys.hpp"
 #include "app/toml_file.hpp"
 
 #include <fmt/format.h>
 #include <toml++/toml.h>
 
+#include <algorithm>
 #include <charconv>
+#include <limits>
 #include <cmath>
 #include <fstream>
 #include <map>
@@ -106,7 +109,13 @@ Lines read_lines(const std::filesystem::path& file) {
       const auto eq = line.find('=');
       if (eq == std::string::npos) continue;
       const std::string key = trim(std::string_view(line).substr(1, eq - 1));
-      if (!known.count(key)) continue;  // free text
+      if (!known.count(key)) {  // free text, unless it looks like a typo of a known key
+        const std::string meant = nearest_name(key, {known.begin(), known.end()}, true);
+        if (!meant.empty())
+          fail_at(file, number, fmt::format("# {} = {}: unknown key (did you mean {}?)", key,
+                                            trim(std::string_view(line).substr(eq + 1)), meant));
+        continue;
+      }
       if (lines.meta.count(key)) fail_at(file, number, fmt::format("'{}' given twice", key));
       lines.meta[key] = {number, trim(std::string_view(line).substr(eq + 1))};
       continue;
@@ -123,11 +132,15 @@ PeakTable read_peak_table(const std::filesystem::path& file, const Lines& lines)
   std::map<std::string, std::size_t> at;
   for (std::size_t j = 0; j < header.size(); ++j) {
     static const std::set<std::string> allowed = {"speed_kmh", "channel", "value", "unit", "tolerance"};
-    if (!allowed.count(header[j]))
+    if (!allowed.count(header[j])) {
+      const std::string meant = nearest_name(header[j], {allowed.begin(), allowed.end()}, true);
+      if (!meant.empty())
+        fail_at(file, header_line, fmt::format("column '{}': unknown column (did you mean {}?)", header[j], meant));
       fail_at(file, header_line,
               fmt::format("column '{}' is not one of speed_kmh, channel, value, unit, tolerance "
                           "(a time history needs a '# sampling_rate_hz = …' line)",
                           header[j]));
+    }
     if (!at.emplace(header[j], j).second) fail_at(file, header_line, fmt::format("column '{}' given twice", header[j]));
   }
   for (const char* required : {"speed_kmh", "channel", "value", "unit"})
@@ -198,23 +211,36 @@ MeasuredHistory read_history(const std::filesystem::path& file, const Lines& lin
   return h;
 }
 
+/// "FILE:LINE: case[N].KEY = VALUE: problem".
+[[noreturn]] void fail_case_key(const std::string& file, const std::string& where, const std::string& key,
+                                const toml::node& node, const std::string& problem) {
+  throw ScenarioError(fmt::format("{}: {}.{} = {}: {}", file_and_line(file, node), where, key, render_value(node), problem));
+}
+
 template <class T>
-T table_value(const toml::table& table, const std::string& key, const std::string& where, const char* expected) {
+T table_value(const toml::table& table, const std::string& key, const std::string& file, const std::string& where,
+              const char* expected) {
   const toml::node* node = table.get(key);
   if constexpr (std::is_same_v<T, double>) {
     if (node->is_number() && std::isfinite(node->value<double>().value())) return node->value<double>().value();
   } else if constexpr (std::is_same_v<T, std::string>) {
     if (node->is_string()) return node->value<std::string>().value();
   } else {
-    if (node->is_integer()) return static_cast<T>(node->value<std::int64_t>().value());
+    if (node->is_integer()) {
+      const std::int64_t n = node->value<std::int64_t>().value();
+      if (n >= std::numeric_limits<T>::min() && n <= std::numeric_limits<T>::max()) return static_cast<T>(n);
+    }
   }
-  throw ScenarioError(fmt::format("{}.{}: expected {}", where, key, expected));
+  fail_case_key(file, where, key, *node, fmt::format("expected {}", expected));
 }
 
-std::pair<double, double> number_pair(const toml::table& table, const std::string& key, const std::string& where) {
-  const toml::array* array = table.get(key)->as_array();
-  if (!array || array->size() != 2 || !array->get(0)->is_number() || !array->get(1)->is_number())
-    throw ScenarioError(fmt::format("{}.{}: expected two numbers [low, high]", where, key));
+std::pair<double, double> number_pair(const toml::table& table, const std::string& key, const std::string& file,
+                                      const std::string& where) {
+  const toml::node& node = *table.get(key);
+  const toml::array* array = node.as_array();
+  auto finite = [&](std::size_t i) { return array->get(i)->is_number() && std::isfinite(array->get(i)->value<double>().value()); };
+  if (!array || array->size() != 2 || !finite(0) || !finite(1))
+    fail_case_key(file, where, key, node, "expected two finite numbers [low, high]");
   return {array->get(0)->value<double>().value(), array->get(1)->value<double>().value()};
 }
 
@@ -252,70 +278,84 @@ MeasuredRecord read_measured(const std::filesystem::path& file) {
 }
 
 void check_processing(const Processing& p, const std::string& where) {
-  if (p.band_low_hz < 0 || p.band_high_hz < 0 || (p.band_high_hz > 0 && p.band_low_hz >= p.band_high_hz))
+  if (!std::isfinite(p.band_low_hz) || !std::isfinite(p.band_high_hz) || p.band_low_hz < 0 || p.band_high_hz < 0 ||
+      (p.band_high_hz > 0 && p.band_low_hz >= p.band_high_hz))
     throw ScenarioError(fmt::format("{}: band [{:g}, {:g}] Hz must be increasing, non-negative edges (0: none)", where,
                                     p.band_low_hz, p.band_high_hz));
   if (p.filter_order < 1 || p.filter_order > 12)
     throw ScenarioError(fmt::format("{}: filter order {} must be 1–12", where, p.filter_order));
-  if (p.window.start < 0 || (p.window.end && *p.window.end <= p.window.start))
+  if (!(p.window.start >= 0) || !std::isfinite(p.window.start) ||
+      (p.window.end && !(std::isfinite(*p.window.end) && *p.window.end > p.window.start)))
     throw ScenarioError(fmt::format("{}: window [{:g}, {:g}] s must be increasing and start at t ≥ 0", where,
                                     p.window.start, p.window.end.value_or(0.0)));
-  if (!(p.tolerance >= 0))
-    throw ScenarioError(fmt::format("{}: tolerance {:g} must not be negative", where, p.tolerance));
+  if (!(p.tolerance >= 0) || !std::isfinite(p.tolerance))
+    throw ScenarioError(fmt::format("{}: tolerance {:g} must be a finite number, not negative", where, p.tolerance));
 }
 
 std::vector<ValidationCase> read_validation_file(const std::filesystem::path& file) {
   if (!std::ifstream(file)) throw ScenarioError(fmt::format("{}: cannot open the validation file", file.string()));
   const toml::table root = parse_toml_file(file);
+  const std::string name = file.string();
   for (const auto& [key, node] : root)
     if (key.str() != "case")
-      throw ScenarioError(fmt::format("{}: {}: unknown key (expected [[case]] tables)", file.string(), key.str()));
+      throw ScenarioError(fmt::format("{}: {} = {}: unknown key ({})", file_and_line(name, node), key.str(),
+                                      render_value(node),
+                                      did_you_mean(nearest_name(key.str(), {"case"}), "expected [[case]] tables")));
   const toml::array* cases = root.get_as<toml::array>("case");
   if (!cases || cases->empty() || !cases->is_array_of_tables())
-    throw ScenarioError(fmt::format("{}: case: expected one or more [[case]] tables", file.string()));
+    throw ScenarioError(fmt::format("{}: case: expected one or more [[case]] tables", name));
   const std::filesystem::path base = file.parent_path();
   std::vector<ValidationCase> out;
   for (std::size_t i = 0; i < cases->size(); ++i) {
     const toml::table& t = *cases->get(i)->as_table();
-    const std::string where = fmt::format("{}: case[{}]", file.string(), i + 1);
-    static const std::set<std::string> allowed = {"name",         "scenario", "measured", "set",      "band_hz",
-                                                  "filter_order", "window_s", "metric",   "tolerance"};
+    const std::string where = fmt::format("case[{}]", i + 1);
+    static const std::vector<std::string> allowed = {"name",         "scenario", "measured", "set",      "band_hz",
+                                                     "filter_order", "window_s", "metric",   "tolerance"};
     for (const auto& [key, node] : t)
-      if (!allowed.count(std::string(key.str())))
-        throw ScenarioError(
-            fmt::format("{}.{}: unknown key (allowed: name, scenario, measured, set, band_hz, "
-                        "filter_order, window_s, metric, tolerance)",
-                        where, key.str()));
+      if (std::find(allowed.begin(), allowed.end(), key.str()) == allowed.end())
+        fail_case_key(name, where, std::string(key.str()), node,
+                      "unknown key (" +
+                          did_you_mean(nearest_name(key.str(), allowed),
+                                       "allowed: name, scenario, measured, set, band_hz, filter_order, window_s, "
+                                       "metric, tolerance") +
+                          ")");
     for (const char* required : {"scenario", "measured"})
-      if (!t.contains(required)) throw ScenarioError(fmt::format("{}.{}: missing (required)", where, required));
+      if (!t.contains(required))
+        throw ScenarioError(
+            fmt::format("{}: {}.{}: missing (required)", file_and_line(name, *cases->get(i)), where, required));
     ValidationCase c;
-    c.name = t.contains("name") ? table_value<std::string>(t, "name", where, "a string") : fmt::format("case{}", i + 1);
-    c.scenario = (base / table_value<std::string>(t, "scenario", where, "a path (string)")).lexically_normal();
-    c.measured = (base / table_value<std::string>(t, "measured", where, "a path (string)")).lexically_normal();
+    c.name = t.contains("name") ? table_value<std::string>(t, "name", name, where, "a string") : fmt::format("case{}", i + 1);
+    c.scenario = (base / table_value<std::string>(t, "scenario", name, where, "a path (string)")).lexically_normal();
+    c.measured = (base / table_value<std::string>(t, "measured", name, where, "a path (string)")).lexically_normal();
+    const std::string located = fmt::format("{}: {}", file_and_line(name, *cases->get(i)), where);
     if (t.contains("set")) {
       const toml::array* sets = t.get("set")->as_array();
-      if (!sets) throw ScenarioError(fmt::format("{}.set: expected an array of \"key=value\" strings", where));
+      if (!sets) fail_case_key(name, where, "set", *t.get("set"), "expected an array of \"key=value\" strings");
       for (const toml::node& s : *sets) {
-        if (!s.is_string())
-          throw ScenarioError(fmt::format("{}.set: expected an array of \"key=value\" strings", where));
-        c.overrides.push_back(parse_override(s.value<std::string>().value()));
+        if (!s.is_string()) fail_case_key(name, where, "set", s, "expected an array of \"key=value\" strings");
+        try {
+          c.overrides.push_back(parse_override(s.value<std::string>().value()));
+        } catch (const ScenarioError& e) {
+          throw ScenarioError(fmt::format("{}: {}.set: {}", file_and_line(name, s), where, e.what()));
+        }
       }
     }
     Processing& p = c.processing;
-    if (t.contains("band_hz")) std::tie(p.band_low_hz, p.band_high_hz) = number_pair(t, "band_hz", where);
-    if (t.contains("filter_order")) p.filter_order = table_value<int>(t, "filter_order", where, "an integer");
+    if (t.contains("band_hz")) std::tie(p.band_low_hz, p.band_high_hz) = number_pair(t, "band_hz", name, where);
+    if (t.contains("filter_order")) p.filter_order = table_value<int>(t, "filter_order", name, where, "an integer");
     if (t.contains("window_s")) {
-      const auto [start, end] = number_pair(t, "window_s", where);
+      const auto [start, end] = number_pair(t, "window_s", name, where);
       p.window = {start, end};
     }
     if (t.contains("metric")) {
-      const std::string metric = table_value<std::string>(t, "metric", where, "\"peak\" or \"rms\"");
+      const std::string metric = table_value<std::string>(t, "metric", name, where, "\"peak\" or \"rms\"");
       if (metric != "peak" && metric != "rms")
-        throw ScenarioError(fmt::format("{}.metric: '{}' is not \"peak\" or \"rms\"", where, metric));
+        throw ScenarioError(fmt::format("{}: {}.metric: '{}' is not \"peak\" or \"rms\"",
+                                        file_and_line(name, *t.get("metric")), where, metric));
       p.metric = metric == "peak" ? Processing::Metric::peak : Processing::Metric::rms;
     }
-    if (t.contains("tolerance")) p.tolerance = table_value<double>(t, "tolerance", where, "a number (relative)");
-    check_processing(p, where);
+    if (t.contains("tolerance")) p.tolerance = table_value<double>(t, "tolerance", name, where, "a number (relative)");
+    check_processing(p, located);
     out.push_back(std::move(c));
   }
   return out;

@@ -107,7 +107,7 @@ TEST(ValidationFile, ErrorsNameTheKey) {
     return std::string();
   };
   const std::string base = "[[case]]\nscenario = \"s.toml\"\nmeasured = \"m.csv\"\n";
-  EXPECT_NE(error(base + "colour = 1\n").find("case[1].colour: unknown key"), std::string::npos);
+  EXPECT_NE(error(base + "colour = 1\n").find("cases.toml:4: case[1].colour = 1: unknown key"), std::string::npos);
   EXPECT_NE(error(base + "band_hz = [30, 0.5]\n").find("case[1]: band [30, 0.5] Hz"), std::string::npos);
   EXPECT_NE(error(base + "metric = \"max\"\n").find("case[1].metric: 'max'"), std::string::npos);
   EXPECT_NE(error("[[case]]\nscenario = \"s.toml\"\n").find("case[1].measured: missing"), std::string::npos);
