@@ -1,4 +1,5 @@
 #include "app/input_keys.hpp"
+#include "app/scenario.hpp"
 
 #include <algorithm>
 #include <sstream>
@@ -85,6 +86,23 @@ std::string render_value(const toml::node& node) {
   std::string text = out.str();
   std::replace(text.begin(), text.end(), '\n', ' ');
   return text;
+}
+
+std::string readable_bytes(double bytes) {
+  if (bytes >= 1024.0 * 1024 * 1024 * 1024) return fmt::format("{:.3g} TiB", bytes / (1024.0 * 1024 * 1024 * 1024));
+  if (bytes >= 1024.0 * 1024 * 1024) return fmt::format("{:.3g} GiB", bytes / (1024.0 * 1024 * 1024));
+  if (bytes >= 1024.0 * 1024) return fmt::format("{:.3g} MiB", bytes / (1024.0 * 1024));
+  return fmt::format("{:.3g} kiB", bytes / 1024.0);
+}
+
+void check_file_size(const std::filesystem::path& file, const char* what) {
+  std::error_code error;
+  const auto size = std::filesystem::file_size(file, error);
+  if (error || static_cast<double>(size) <= kMaxMeasuredFileBytes) return;
+  throw ScenarioError(fmt::format("{}: a {} of {}, more than the {} allowed (its numbers would take ≈ {} of memory "
+                                  "more); cut it to the time or stations the run needs",
+                                  file.string(), what, readable_bytes(static_cast<double>(size)),
+                                  readable_bytes(kMaxMeasuredFileBytes), readable_bytes(static_cast<double>(size))));
 }
 
 }  // namespace monovbi

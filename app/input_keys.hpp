@@ -5,6 +5,7 @@
 // validation file, measured records).
 
 #include <cstddef>
+#include <filesystem>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -39,5 +40,16 @@ std::string file_and_line(const std::string& file, const toml::node& node);
 /// A value as one short line for an error message: strings quoted, floats in shortest form,
 /// tables and arrays of tables as "{…}" and "[[…]]".
 std::string render_value(const toml::node& node);
+
+/// "1.5 GiB", "820 MiB", "12 kiB": a size for an error message.
+std::string readable_bytes(double bytes);
+
+/// The largest measured record, profile or PSD table read (docs/reliability.md): its
+/// numbers take about as much memory again as its text.
+inline constexpr double kMaxMeasuredFileBytes = 512.0 * (1 << 20);
+
+/// Throws ScenarioError when `file` is larger than kMaxMeasuredFileBytes; `what` names it
+/// ("measured file").
+void check_file_size(const std::filesystem::path& file, const char* what);
 
 }  // namespace monovbi

@@ -36,6 +36,7 @@ struct RunArguments {
   std::vector<std::string> sets;
   std::string out;
   bool quiet = false;
+  bool force = false;
 };
 
 std::filesystem::path output_dir(const std::string& requested, const Scenario& scenario) {
@@ -80,7 +81,7 @@ std::vector<Override> overrides_from(const std::vector<std::string>& sets, const
 
 
 int run_command(const RunArguments& args) {
-  const Scenario scenario = load_scenario(args.scenario, overrides_from(args.sets, args.solver));
+  const Scenario scenario = load_scenario(args.scenario, overrides_from(args.sets, args.solver), args.force);
   const Simulation simulation(scenario);
   const RunResult result = simulation.run();
   const nlohmann::ordered_json summary = make_summary(simulation, result);
@@ -240,6 +241,7 @@ int main(int argc, char** argv) {
   run->add_option("--set", run_args.sets, "Override a key: section.key=value (value read as TOML)");
   run->add_option("--out", run_args.out, "Output folder (default out/<name>/)");
   run->add_flag("--quiet", run_args.quiet, "Print nothing on success");
+  run->add_flag("--force", run_args.force, "Allow more than 10^7 history rows (docs/reliability.md)");
 
   ModesArguments modes_args;
   CLI::App* modes = app.add_subcommand("modes", "Natural frequencies and mode shapes of the bridge");

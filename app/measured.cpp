@@ -99,6 +99,7 @@ struct Lines {
 Lines read_lines(const std::filesystem::path& file) {
   std::ifstream in(file);
   if (!in) throw ScenarioError(fmt::format("{}: cannot open the measured file", file.string()));
+  check_file_size(file, "measured file");
   static const std::set<std::string> known = {"sampling_rate_hz", "t0_s", "speed_kmh", "unit"};
   Lines lines;
   std::string text;

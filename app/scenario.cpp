@@ -2,6 +2,7 @@
 #include "app/input_keys.hpp"
 #include "app/toml_file.hpp"
 
+#include "app/simulation.hpp"
 #include "model/irregularity.hpp"
 #include "model/monorail.hpp"
 
@@ -585,6 +586,61 @@ void read_output(KeyReader& keys, OutputSpec& output, const BridgeSpec& bridge) 
     output.duration = checked(keys, "output.duration", *duration, positive, "must be positive (s)");
 }
 
+/// The limits of scenario.hpp: bridge unknowns, history rows, irregularity work and memory.
+void check_limits(KeyReader& keys, const Scenario& scenario, bool allow_large_output) {
+  const BridgeSpec& bridge = scenario.bridge;
+  const double spans = static_cast<double>(bridge.spans.size());
+  double nodes = spans * bridge.elements_per_span + 1;
+  if (bridge.supports.piers)
+    nodes += (spans - 1) * (bridge.supports.pier.elements + 2 * bridge.supports.pier.cap_elements + 3);
+  const double unknowns = 6 * nodes;
+  if (unknowns > kMaxBridgeUnknowns)
+    keys.fail("bridge.elements_per_span",
+              fmt::format("{:.0f} span(s) of {} elements{} give ≈ {:.0f} bridge unknowns, more than the {:.0f} a "
+                          "run may have (it would need ≈ {} of memory)", spans, bridge.elements_per_span,
+                          bridge.supports.piers ? " on piers" : "", unknowns, kMaxBridgeUnknowns,
+                          readable_bytes(unknowns * kBytesPerBridgeUnknown)));
+
+  VehicleModel vehicle;
+  try {
+    vehicle = make_vehicle(scenario.vehicle, bridge);
+  } catch (const std::invalid_argument& e) {
+    keys.fail("vehicle", e.what());
+  }
+  double length = 0.0;
+  for (double L : bridge.spans) length += L;
+  const double crossing = (length + vehicle.length()) / vehicle.speed;
+  const double duration = scenario.output.duration.value_or(crossing);
+  const double rows = std::floor(duration * scenario.output.rate) + 1;
+  double columns = 1 + 4 * spans + 4 * static_cast<double>(scenario.output.points.size());
+  for (const VehicleBody& body : vehicle.bodies) columns += 2 + 2 * static_cast<double>(body.points.size());
+  if (rows > kMaxOutputRows && !allow_large_output)
+    keys.fail(scenario.output.duration ? "output.duration" : "output.rate",
+              fmt::format("{:g} Hz over {:g} s gives {:.0f} history rows, more than {:.0f} (≈ {} of memory for {:.0f} "
+                          "columns); lower output.rate, or run with --force", scenario.output.rate, duration, rows,
+                          kMaxOutputRows, readable_bytes(rows * (8 * columns + 32)), columns));
+
+  const IrregularitySpec& irregularity = scenario.irregularity;
+  if (!irregularity.measured && !irregularity.smooth()) {
+    double profiles = 0;
+    for (const std::string* name : {&irregularity.vertical, &irregularity.lateral})
+      if (*name != "none") profiles += 1;
+    if (irregularity.stabilising && *irregularity.stabilising != "none") profiles += 1;
+    // The stations the contacts travel over (Simulation), on a grid of 8 intervals per λ_min.
+    const double stations_length = vehicle.length() + 20.0 + vehicle.speed * std::max(crossing, duration);
+    const double stations = std::ceil(stations_length * 8 / irregularity.wavelength_min) + 1;
+    const double terms = profiles * stations * irregularity.components;
+    const double bytes = profiles * stations * 72;  // 6 coefficients per interval, 3 values per node
+    if (terms > kMaxIrregularityTerms || bytes > kMaxIrregularityBytes)
+      keys.fail("irregularity.components",
+                fmt::format("{:g} profile(s) × {:.3g} grid stations (8 per wavelength_min over {:.0f} m) × {} "
+                            "components = {:.3g} terms (limit {:.0e}), grids of ≈ {} (limit {}); raise "
+                            "irregularity.wavelength_min or lower irregularity.components",
+                            profiles, stations, stations_length, irregularity.components, terms,
+                            kMaxIrregularityTerms, readable_bytes(bytes), readable_bytes(kMaxIrregularityBytes)));
+  }
+}
+
 }  // namespace
 
 Override parse_override(const std::string& assignment) {
@@ -600,7 +656,8 @@ Override parse_override(const std::string& assignment) {
   return {key, assignment.substr(eq + 1)};
 }
 
-Scenario load_scenario(const std::filesystem::path& file, const std::vector<Override>& overrides) {
+Scenario load_scenario(const std::filesystem::path& file, const std::vector<Override>& overrides,
+                       bool allow_large_output) {
   toml::table root = parse_toml_file(file);  // the overrides are applied to it
   std::set<std::string> overridden;
   for (const Override& o : overrides) {
@@ -636,6 +693,7 @@ Scenario load_scenario(const std::filesystem::path& file, const std::vector<Over
   read_output(keys, scenario.output, scenario.bridge);
   read_irregularity(keys, scenario.irregularity, file);
   keys.reject_unknown();
+  check_limits(keys, scenario, allow_large_output);
   return scenario;
 }
 

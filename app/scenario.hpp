@@ -96,7 +96,17 @@ struct Override {
 };
 Override parse_override(const std::string& assignment);
 
+/// What a scenario may ask for before anything runs (docs/reliability.md): beyond these the
+/// run would exhaust an ordinary machine, and is refused with an estimate of its memory.
+inline constexpr double kMaxBridgeUnknowns = 1e6;        ///< bridge unknowns (≈ 2 kB each)
+inline constexpr double kBytesPerBridgeUnknown = 2048;   ///< measured: matrices, factorisation, states
+inline constexpr double kMaxOutputRows = 1e7;            ///< history rows, unless forced (run --force)
+inline constexpr double kMaxIrregularityTerms = 1e10;    ///< profiles × grid stations × components
+inline constexpr double kMaxIrregularityBytes = 4.0 * (1 << 30);  ///< the profiles' interpolation grids
+
 /// Reads, overrides and validates; throws ScenarioError naming file, key and value.
-Scenario load_scenario(const std::filesystem::path& file, const std::vector<Override>& overrides = {});
+/// `allow_large_output` lifts the limit on history rows (run --force).
+Scenario load_scenario(const std::filesystem::path& file, const std::vector<Override>& overrides = {},
+                       bool allow_large_output = false);
 
 }  // namespace monovbi

@@ -1,4 +1,5 @@
 #include "app/simulation.hpp"
+#include "app/input_keys.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -59,7 +60,10 @@ Spectrum profile_spectrum(const Scenario& scenario, ProfileKind kind) {
   const auto& table = vertical ? spec.vertical_table : spec.lateral_table;
   const auto& rational = vertical ? spec.vertical_rational : spec.lateral_rational;
   try {
-    if (name == "table") return Spectrum(TabulatedSpectrum::read_csv(*table), "table " + table->string());
+    if (name == "table") {
+      check_file_size(*table, "PSD table");
+      return Spectrum(TabulatedSpectrum::read_csv(*table), "table " + table->string());
+    }
     if (name == "rational")
       return Spectrum(RationalSpectrum::make((*rational)[0], (*rational)[1], (*rational)[2]),
                       fmt::format("α/(Ω^n + β^n), α = {}, β = {}, n = {}", (*rational)[0], (*rational)[1], (*rational)[2]));
@@ -76,6 +80,7 @@ std::shared_ptr<const TrackIrregularity> make_irregularity(const Scenario& scena
   if (spec.measured) {
     MeasuredProfiles profiles;
     try {
+      check_file_size(*spec.measured, "measured profile");
       profiles = read_measured_profiles(*spec.measured);
     } catch (const std::exception& e) {
       throw fail("irregularity.measured", e.what());

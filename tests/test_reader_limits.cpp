@@ -132,6 +132,37 @@ TEST(OverrideReader, RefusesMalformedKeys) {
     expect_parts(message_of([&] { (void)parse_override(bad); }), {"--set"});
 }
 
+std::string measured_error_at(const fs::path& file);
+
+// ---- limits on what a file may ask for
+
+TEST(ScenarioLimits, RefuseWhatWouldExhaustTheMachineWithAnEstimate) {
+  std::string spans = "spans = [25.0";
+  for (int i = 1; i < 200; ++i) spans += ", 25.0";
+  spans += "]";
+  expect_parts(scenario_error(replaced(replaced(kScenario, "spans = [25.0]", spans), "elements_per_span = 8",
+                                       "elements_per_span = 1000")),
+               {"bridge.elements_per_span = 1000", "1200006 bridge unknowns", "more than the 1000000", "GiB of memory"});
+  expect_parts(scenario_error(kScenario + "[output]\nrate = 100000.0\nduration = 200.0\n"),
+               {"output.duration = 200", "20000001 history rows", "GiB of memory", "--force"});
+  expect_parts(scenario_error(kScenario + "[output]\nrate = 2e7\n"), {"output.rate = 20000000", "history rows"});
+  expect_parts(scenario_error(kScenario + "[irregularity]\nvertical = \"irregularity-2\"\nwavelength_min = 0.001\n"
+                                          "components = 1000000\n"),
+               {"irregularity.components = 1000000", "terms (limit 1e+10)"});
+}
+
+TEST(ScenarioLimits, ForceLiftsTheRowLimitOnly) {
+  const fs::path file = write("s.toml", kScenario + "[output]\nrate = 100000.0\nduration = 200.0\n");
+  EXPECT_NO_THROW((void)load_scenario(file, {}, true));
+}
+
+TEST(MeasuredLimits, RefuseAFileOverTheSizeBound) {
+  const fs::path file = write("huge.csv", "# sampling_rate_hz = 100\ncar1.az\n");
+  fs::resize_file(file, 600u << 20);  // sparse: no disk used
+  expect_parts(measured_error_at(file), {"huge.csv: a measured file of 600 MiB, more than the 512 MiB allowed"});
+  fs::remove(file);
+}
+
 // ---- sweep
 
 std::string sweep_error(const std::string& text) {
@@ -193,6 +224,10 @@ TEST(ValidationReader, NamesUnknownKeysAndWrongKinds) {
 
 std::string measured_error(const std::string& text) {
   const fs::path file = write("m.csv", text);
+  return message_of([&] { (void)read_measured(file); });
+}
+
+std::string measured_error_at(const fs::path& file) {
   return message_of([&] { (void)read_measured(file); });
 }
 
