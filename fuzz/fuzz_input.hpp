@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <cstddef>
+#include <cstdlib>
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
@@ -14,14 +15,20 @@
 
 namespace monovbi::fuzz {
 
-/// The scratch folder of this process, made once: /tmp/monovbi-fuzz-<pid>/.
+/// The scratch folder of this process, made once: /tmp/monovbi-fuzz-<pid>/, removed at exit.
 inline const std::filesystem::path& scratch() {
-  static const std::filesystem::path dir = [] {
-    auto d = std::filesystem::temp_directory_path() / ("monovbi-fuzz-" + std::to_string(::getpid()));
-    std::filesystem::create_directories(d);
+  // Never destroyed (reachable, so not a leak), so that the exit handler may still use it.
+  static const std::filesystem::path* dir = [] {
+    auto* d = new std::filesystem::path(std::filesystem::temp_directory_path() /
+                                        ("monovbi-fuzz-" + std::to_string(::getpid())));
+    std::filesystem::create_directories(*d);
+    std::atexit([] {
+      std::error_code ignored;
+      std::filesystem::remove_all(scratch(), ignored);
+    });
     return d;
   }();
-  return dir;
+  return *dir;
 }
 
 /// Writes the bytes to `path` (replacing it) and returns the path.
