@@ -306,20 +306,22 @@ std::vector<ValidationCase> read_validation_file(const std::filesystem::path& fi
   if (!cases || cases->empty() || !cases->is_array_of_tables())
     throw ScenarioError(fmt::format("{}: case: expected one or more [[case]] tables", name));
   const std::filesystem::path base = file.parent_path();
-  std::vector<ValidationCase> out;
-  for (std::size_t i = 0; i < cases->size(); ++i) {
-    const toml::table& t = *cases->get(i)->as_table();
-    const std::string where = fmt::format("case[{}]", i + 1);
-    static const std::vector<std::string> allowed = {"name",         "scenario", "measured", "set",      "band_hz",
-                                                     "filter_order", "window_s", "metric",   "tolerance"};
-    for (const auto& [key, node] : t)
+  // Unknown keys first, in every case, before any value is read.
+  static const std::vector<std::string> allowed = {"name",         "scenario", "measured", "set",      "band_hz",
+                                                   "filter_order", "window_s", "metric",   "tolerance"};
+  for (std::size_t i = 0; i < cases->size(); ++i)
+    for (const auto& [key, node] : *cases->get(i)->as_table())
       if (std::find(allowed.begin(), allowed.end(), key.str()) == allowed.end())
-        fail_case_key(name, where, std::string(key.str()), node,
+        fail_case_key(name, fmt::format("case[{}]", i + 1), std::string(key.str()), node,
                       "unknown key (" +
                           did_you_mean(nearest_name(key.str(), allowed),
                                        "allowed: name, scenario, measured, set, band_hz, filter_order, window_s, "
                                        "metric, tolerance") +
                           ")");
+  std::vector<ValidationCase> out;
+  for (std::size_t i = 0; i < cases->size(); ++i) {
+    const toml::table& t = *cases->get(i)->as_table();
+    const std::string where = fmt::format("case[{}]", i + 1);
     for (const char* required : {"scenario", "measured"})
       if (!t.contains(required))
         throw ScenarioError(

@@ -234,6 +234,14 @@ SweepDefinition load_sweep(const std::filesystem::path& file) {
   for (const auto& [name, node] : root) sections.emplace_back(std::string(name.str()), &node);
   std::stable_sort(sections.begin(), sections.end(),
                    [](const auto& a, const auto& b) { return line_of(*a.second) < line_of(*b.second); });
+  // Unknown keys first, before any value is read.
+  static const std::vector<std::string> known = {"scenario", "set", "grid", "paired", "case"};
+  for (const auto& [key, node_pointer] : sections)
+    if (std::find(known.begin(), known.end(), key) == known.end())
+      reader.fail(line_of(*node_pointer), key,
+                  "unknown key (" +
+                      did_you_mean(nearest_name(key, known), "expected scenario, set, grid, paired, case; see docs/sweep.md") +
+                      ")");
   for (const auto& [key, node_pointer] : sections) {
     const toml::node& node = *node_pointer;
     if (key == "scenario") {
@@ -257,11 +265,6 @@ SweepDefinition load_sweep(const std::filesystem::path& file) {
       read_paired(reader, node, dimensions);
     } else if (key == "case") {
       read_cases(reader, node, dimensions);
-    } else {
-      const std::string meant = nearest_name(key, {"scenario", "set", "grid", "paired", "case"});
-      reader.fail(line_of(node), key,
-                  "unknown key (" +
-                      did_you_mean(meant, "expected scenario, set, grid, paired, case; see docs/sweep.md") + ")");
     }
   }
   if (sweep.scenario.empty()) reader.fail(1, "scenario", "missing (required: the base scenario's path)");

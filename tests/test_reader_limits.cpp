@@ -191,6 +191,11 @@ TEST(SweepReader, NamesUnknownKeysWithTheKeyMeant) {
                {"sweep.toml:3: grid.vehicle.stifness: case 0000:", "unknown key (did you mean vehicle.stiffness?)"});
 }
 
+TEST(SweepReader, ReportsAnUnknownKeyBeforeAnyValue) {
+  expect_parts(sweep_error("[grid]\nvehicle.speed_kmh = []\n[pairde]\nvehicle.mass = [1.0]\n"),
+               {"sweep.toml:4: pairde: unknown key (did you mean paired?)"});
+}
+
 // ---- validation file
 
 std::string validation_error(const std::string& text) {
@@ -218,6 +223,12 @@ TEST(ValidationReader, NamesUnknownKeysAndWrongKinds) {
   expect_parts(validation_error("set = [\"=3\"]\n"), {"cases.toml:4: case[1].set: --set =3"});
   expect_parts(message_of([&] { (void)read_validation_file(write("top.toml", "cases = 1\n")); }),
                {"top.toml:1: cases = 1: unknown key (did you mean case?)"});
+}
+
+TEST(ValidationReader, ReportsAnUnknownKeyOfAnyCaseBeforeAnyValue) {
+  expect_parts(validation_error("band_hz = [30.0, 1.0]\n[[case]]\nscenario = \"s.toml\"\nmeasured = \"m.csv\"\n"
+                                "metrc = \"rms\"\n"),
+               {"cases.toml:8: case[2].metrc = \"rms\": unknown key (did you mean metric?)"});
 }
 
 // ---- measured records
