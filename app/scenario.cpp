@@ -131,6 +131,21 @@ class KeyReader {
   /// Every key present but never read is unknown: the first one found is an error.
   void reject_unknown() const { reject_unknown_in(root_, ""); }
 
+  /// The same, in these tables only (those read in full).
+  void reject_unknown_in_tables(const std::vector<std::string>& tables) const {
+    for (const std::string& table : tables)
+      if (const toml::table* t = root_.get_as<toml::table>(table)) reject_unknown_in(*t, table);
+  }
+
+  /// A top-level value other than the ones read so far (the name) and those named (the
+  /// tables, whose wrong kind is reported when they are read) is unknown.
+  void reject_unknown_values_at_root(const std::set<std::string>& tables) const {
+    for (const auto& [name, node] : root_) {
+      const std::string key(name.str());
+      if (!node.is_table() && !consumed_.count(key) && !tables.count(key)) fail_unknown(key, node, nearest_read(key));
+    }
+  }
+
  private:
   void reject_unknown_in(const toml::table& table, const std::string& prefix) const {
     for (const auto& [name, node] : table) {
@@ -668,30 +683,47 @@ Scenario load_scenario(const std::filesystem::path& file, const std::vector<Over
   KeyReader keys(root, file.string(), overridden);
   Scenario scenario;
   scenario.file = file;
+  // The tables are read one after another; once one has been read, any key left in it is
+  // unknown, and is reported before a bad value found in a later table.
+  std::vector<std::string> read_tables;
+  auto stage = [&](const char* table, const auto& read) {
+    try {
+      read();
+    } catch (const ScenarioError&) {
+      keys.reject_unknown_in_tables(read_tables);
+      throw;
+    }
+    read_tables.emplace_back(table);
+  };
   scenario.name = keys.optional_string("name").value_or(file.stem().string());
   if (scenario.name.empty() || scenario.name.find_first_of("/\\") != std::string::npos || scenario.name == "." ||
       scenario.name == "..")
     keys.fail("name", "must be a non-empty name usable as a folder (no slashes)");
-  read_bridge(keys, scenario.bridge);
-  read_alignment(keys, scenario.bridge);
-  read_vehicle(keys, scenario.vehicle);
-  if (scenario.vehicle.type == VehicleType::monorail) {
-    // Tyre heights must lie on the girder's side faces.
-    MonorailCarParameters car;
-    for (const auto& [name, value] : scenario.vehicle.parameters) *monorail_parameter(car, name) = value;
-    for (const char* name : {"guide_depth", "stabilising_depth"})
-      if (!(*monorail_parameter(car, name) < scenario.bridge.outline.depth))
-        keys.fail(std::string("vehicle.parameters.") + name,
-                  fmt::format("{} m below the running surface lies outside the {} m deep girder "
-                              "(bridge.section.depth)", *monorail_parameter(car, name), scenario.bridge.outline.depth));
-  }
-  if (auto rigid = keys.find("bridge.rigid")) {
-    if (!rigid->is_boolean()) keys.fail("bridge.rigid", "expected true or false");
-    scenario.rigid_bridge = rigid->value<bool>().value();
-  }
-  read_solver(keys, scenario.solver);
-  read_output(keys, scenario.output, scenario.bridge);
-  read_irregularity(keys, scenario.irregularity, file);
+  keys.reject_unknown_values_at_root({"bridge", "alignment", "vehicle", "solver", "output", "irregularity"});
+  stage("bridge", [&] {
+    read_bridge(keys, scenario.bridge);
+    if (auto rigid = keys.find("bridge.rigid")) {
+      if (!rigid->is_boolean()) keys.fail("bridge.rigid", "expected true or false");
+      scenario.rigid_bridge = rigid->value<bool>().value();
+    }
+  });
+  stage("alignment", [&] { read_alignment(keys, scenario.bridge); });
+  stage("vehicle", [&] {
+    read_vehicle(keys, scenario.vehicle);
+    if (scenario.vehicle.type == VehicleType::monorail) {
+      // Tyre heights must lie on the girder's side faces.
+      MonorailCarParameters car;
+      for (const auto& [name, value] : scenario.vehicle.parameters) *monorail_parameter(car, name) = value;
+      for (const char* name : {"guide_depth", "stabilising_depth"})
+        if (!(*monorail_parameter(car, name) < scenario.bridge.outline.depth))
+          keys.fail(std::string("vehicle.parameters.") + name,
+                    fmt::format("{} m below the running surface lies outside the {} m deep girder "
+                                "(bridge.section.depth)", *monorail_parameter(car, name), scenario.bridge.outline.depth));
+    }
+  });
+  stage("solver", [&] { read_solver(keys, scenario.solver); });
+  stage("output", [&] { read_output(keys, scenario.output, scenario.bridge); });
+  stage("irregularity", [&] { read_irregularity(keys, scenario.irregularity, file); });
   keys.reject_unknown();
   check_limits(keys, scenario, allow_large_output);
   return scenario;

@@ -123,6 +123,14 @@ TEST(ScenarioReader, NamesUnknownKeysWithTheirLineAndTheKeyMeant) {
                {"(--set): vehicle.stifness = 3: unknown key (did you mean vehicle.stiffness?)"});
 }
 
+TEST(ScenarioReader, ReportsAnUnknownKeyOfATableReadBeforeABadValueOfALaterOne) {
+  const std::string text = replaced(replaced(kScenario, "stiffness = 1.595e6\n", "stiffness = 1.595e6\ndampng = 1.0\n"),
+                                    "name = \"newmark\"", "name = \"newmark\"\ndt = -1.0");
+  expect_parts(scenario_error(text), {"s.toml:17: vehicle.dampng = 1: unknown key (did you mean vehicle.damping?)"});
+  expect_parts(scenario_error("nmae = \"x\"\n" + replaced(kScenario, "E = 2.87e9", "E = -1.0")),
+               {"s.toml:1: nmae = \"x\": unknown key (did you mean name?)"});
+}
+
 TEST(ScenarioReader, KeyGivenTwiceIsASyntaxErrorWithItsLine) {
   expect_parts(scenario_error(replaced(kScenario, "mass = 5750.0\n", "mass = 5750.0\nmass = 1.0\n")), {"s.toml:16:"});
 }
