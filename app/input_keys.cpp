@@ -2,6 +2,7 @@
 #include "app/scenario.hpp"
 
 #include <algorithm>
+#include <fstream>
 #include <sstream>
 
 #include <fmt/format.h>
@@ -103,6 +104,25 @@ void check_file_size(const std::filesystem::path& file, const char* what) {
                                   "more); cut it to the time or stations the run needs",
                                   file.string(), what, readable_bytes(static_cast<double>(size)),
                                   readable_bytes(kMaxMeasuredFileBytes), readable_bytes(static_cast<double>(size))));
+}
+
+void check_csv_header_typos(const std::filesystem::path& file, const std::vector<std::string>& columns) {
+  std::ifstream in(file);
+  std::string text;
+  for (int line = 1; std::getline(in, text); ++line) {
+    if (line == 1 && text.starts_with("\xEF\xBB\xBF")) text.erase(0, 3);  // a spreadsheet's UTF-8 BOM
+    if (text.find_first_not_of(" \t\r") == std::string::npos) continue;
+    std::stringstream fields(text);
+    for (std::string field; std::getline(fields, field, ',');) {
+      const auto begin = field.find_first_not_of(" \t\r"), end = field.find_last_not_of(" \t\r");
+      field = begin == std::string::npos ? "" : field.substr(begin, end - begin + 1);
+      if (std::find(columns.begin(), columns.end(), field) != columns.end()) continue;
+      if (const std::string meant = nearest_name(field, columns, true); !meant.empty())
+        throw ScenarioError(
+            fmt::format("{}:{}: column '{}': unknown column (did you mean {}?)", file.string(), line, field, meant));
+    }
+    return;  // the header line only
+  }
 }
 
 }  // namespace monovbi

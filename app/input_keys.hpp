@@ -52,4 +52,9 @@ inline constexpr double kMaxMeasuredFileBytes = 512.0 * (1 << 20);
 /// ("measured file").
 void check_file_size(const std::filesystem::path& file, const char* what);
 
+/// Before a reader of model/ takes a CSV with a fixed header: a header column that looks
+/// like a typo of an expected one is reported as "FILE:LINE: column 'vertcal': unknown column
+/// (did you mean vertical?)". Any other header is left to the reader.
+void check_csv_header_typos(const std::filesystem::path& file, const std::vector<std::string>& columns);
+
 }  // namespace monovbi

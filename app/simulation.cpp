@@ -62,6 +62,7 @@ Spectrum profile_spectrum(const Scenario& scenario, ProfileKind kind) {
   try {
     if (name == "table") {
       check_file_size(*table, "PSD table");
+      check_csv_header_typos(*table, {"omega_rad_per_m", "psd_m2_per_rad_per_m"});
       return Spectrum(TabulatedSpectrum::read_csv(*table), "table " + table->string());
     }
     if (name == "rational")
@@ -81,6 +82,7 @@ std::shared_ptr<const TrackIrregularity> make_irregularity(const Scenario& scena
     MeasuredProfiles profiles;
     try {
       check_file_size(*spec.measured, "measured profile");
+      check_csv_header_typos(*spec.measured, {"x", "vertical", "lateral"});
       profiles = read_measured_profiles(*spec.measured);
     } catch (const std::exception& e) {
       throw fail("irregularity.measured", e.what());

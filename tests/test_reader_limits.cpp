@@ -14,6 +14,7 @@
 
 #include <gtest/gtest.h>
 
+#include "app/input_keys.hpp"
 #include "app/measured.hpp"
 #include "app/scenario.hpp"
 #include "app/sweep.hpp"
@@ -294,6 +295,18 @@ TEST(MeasuredProfileReader, RefusesNonFiniteNumbersAndTooFewRows) {
   expect_parts(error("x,vertical,lateral\n0,0,0\n1,0,0\n2,0,inf\n3,0,0\n"), {"p.csv:4:", "'inf'"});
   expect_parts(error("x,vertical,lateral\n0,0,0\n1,0,0\n2,0,0\n"), {"3 data rows", "at least 4"});
   expect_parts(error("x,vertical,lateral\n"), {"0 data rows"});
+}
+
+TEST(ProfileTableHeaders, NameTheColumnMeant) {
+  const std::vector<std::string> columns = {"x", "vertical", "lateral"};
+  expect_parts(message_of([&] { check_csv_header_typos(write("h.csv", "\n x, vertcal ,lateral\n0,0,0\n"), columns); }),
+               {"h.csv:2: column 'vertcal': unknown column (did you mean vertical?)"});
+  EXPECT_NO_THROW(check_csv_header_typos(write("ok.csv", "x,vertical,lateral\n0,0,0\n"), columns));
+  EXPECT_NO_THROW(check_csv_header_typos(write("other.csv", "a,b,c\n"), columns));  // left to the reader
+  expect_parts(message_of([&] {
+                 check_csv_header_typos(write("psd.csv", "omega_rad_per_m,psd\n"), {"omega_rad_per_m", "psd_m2_per_rad_per_m"});
+               }),
+               {"psd.csv:1: column 'psd': unknown column (did you mean psd_m2_per_rad_per_m?)"});
 }
 
 TEST(SpectrumTableReader, RefusesNonFiniteNumbersNegativesAndTooFewRows) {
