@@ -172,6 +172,19 @@ TEST(MeasuredLimits, RefuseAFileOverTheSizeBound) {
   fs::remove(file);
 }
 
+TEST(ScenarioLimits, EveryShippedFileIsWithinThem) {
+  const fs::path root(MONOVBI_SOURCE_DIR);
+  for (const auto& entry : fs::directory_iterator(root / "scenarios"))
+    if (entry.path().extension() == ".toml") EXPECT_NO_THROW((void)load_scenario(entry.path())) << entry.path();
+  for (const auto& entry : fs::directory_iterator(root / "scenarios/sweeps"))
+    EXPECT_NO_THROW((void)load_sweep(entry.path())) << entry.path();
+  for (const char* study : {"radius.toml", "speed-irregular.toml", "speed-smooth.toml"})
+    EXPECT_NO_THROW((void)load_sweep(root / "validation/jiaoxin" / study)) << study;
+  EXPECT_NO_THROW((void)read_validation_file(root / "validation/example.toml"));
+  for (const char* record : {"example_history.csv", "example_peaks.csv"})
+    EXPECT_NO_THROW((void)read_measured(root / "validation/measured" / record));
+}
+
 // ---- sweep
 
 std::string sweep_error(const std::string& text) {
