@@ -125,7 +125,7 @@ struct IrregularityArguments {
 /// DIR/profile.csv (x, vertical, lateral in m), DIR/psd.csv (Welch estimate of each sample
 /// beside its target) and DIR/irregularity.png.
 int irregularity_command(const IrregularityArguments& args) {
-  const Scenario scenario = load_scenario(args.scenario, overrides_from(args.sets, ""));
+  const Scenario scenario = load_scenario(args.scenario, overrides_from(args.sets, ""), /*allow_large_output=*/true);
   const IrregularitySpec& spec = scenario.irregularity;
   if (spec.smooth()) throw ScenarioError(fmt::format("{}: irregularity: the track is smooth (no [irregularity] profiles)",
                                                      scenario.file.string()));
@@ -191,7 +191,7 @@ int irregularity_command(const IrregularityArguments& args) {
 }
 
 int modes_command(const ModesArguments& args) {
-  const Scenario scenario = load_scenario(args.scenario, overrides_from(args.sets, ""));
+  const Scenario scenario = load_scenario(args.scenario, overrides_from(args.sets, ""), /*allow_large_output=*/true);
   if (args.count < 1) throw ScenarioError(fmt::format("--count {}: must be at least 1", args.count));
   if (args.vehicle) return vehicle_modes_command(args, scenario);
   // The modes are undamped: no Rayleigh fit, which on a long viaduct needs hundreds of modes.
