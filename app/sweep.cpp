@@ -249,10 +249,12 @@ SweepDefinition load_sweep(const std::filesystem::path& file) {
       if (!path || path->empty()) reader.fail(line_of(node), "scenario", "expected the base scenario's path (a string)");
       sweep.scenario = std::filesystem::path(*path).is_absolute() ? std::filesystem::path(*path)
                                                                   : file.parent_path() / *path;
-      if (!std::filesystem::is_regular_file(sweep.scenario))
+      std::error_code error;  // a path the system cannot look up (too long, …) is bad input too
+      if (!std::filesystem::is_regular_file(sweep.scenario, error))
         reader.fail(line_of(node), fmt::format("scenario = {}", quoted(*path)),
-                    fmt::format("no such file ({}; relative paths start at the sweep file's folder)",
-                                sweep.scenario.string()));
+                    error ? fmt::format("cannot be read: {}", error.message())
+                          : fmt::format("no such file ({}; relative paths start at the sweep file's folder)",
+                                        sweep.scenario.string()));
     } else if (key == "set") {
       if (!node.is_table()) reader.fail(line_of(node), "set", "expected a table of key = value");
       for (const Leaf& leaf : leaves(*node.as_table())) {

@@ -213,6 +213,13 @@ TEST(SweepReader, NamesUnknownKeysWithTheKeyMeant) {
                {"sweep.toml:3: grid.vehicle.stifness: case 0000:", "unknown key (did you mean vehicle.stiffness?)"});
 }
 
+// Found by fuzz_sweep: a path the system cannot look up (a name over 255 bytes) threw
+// std::filesystem::filesystem_error out of the reader (exit 1 instead of 2).
+TEST(SweepReader, APathTooLongToLookUpIsBadInput) {
+  const fs::path file = write("long.toml", "scenario = \"" + std::string(300, 'a') + ".toml\"\n[grid]\nvehicle.mass = [1.0]\n");
+  expect_parts(message_of([&] { (void)load_sweep(file); }), {"long.toml:1: scenario = \"aaa", "cannot be read"});
+}
+
 TEST(SweepReader, ReportsAnUnknownKeyBeforeAnyValue) {
   expect_parts(sweep_error("[grid]\nvehicle.speed_kmh = []\n[pairde]\nvehicle.mass = [1.0]\n"),
                {"sweep.toml:4: pairde: unknown key (did you mean paired?)"});
