@@ -250,11 +250,14 @@ SweepDefinition load_sweep(const std::filesystem::path& file) {
       sweep.scenario = std::filesystem::path(*path).is_absolute() ? std::filesystem::path(*path)
                                                                   : file.parent_path() / *path;
       std::error_code error;  // a path the system cannot look up (too long, …) is bad input too
-      if (!std::filesystem::is_regular_file(sweep.scenario, error))
+      const bool found = std::filesystem::is_regular_file(sweep.scenario, error);
+      const bool absent =
+          !error || error == std::errc::no_such_file_or_directory || error == std::errc::not_a_directory;
+      if (!found)
         reader.fail(line_of(node), fmt::format("scenario = {}", quoted(*path)),
-                    error ? fmt::format("cannot be read: {}", error.message())
-                          : fmt::format("no such file ({}; relative paths start at the sweep file's folder)",
-                                        sweep.scenario.string()));
+                    absent ? fmt::format("no such file ({}; relative paths start at the sweep file's folder)",
+                                         sweep.scenario.string())
+                           : fmt::format("cannot be read: {}", error.message()));
     } else if (key == "set") {
       if (!node.is_table()) reader.fail(line_of(node), "set", "expected a table of key = value");
       for (const Leaf& leaf : leaves(*node.as_table())) {
