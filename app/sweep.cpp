@@ -1,4 +1,5 @@
 #include "app/sweep.hpp"
+#include "app/input_keys.hpp"
 #include "app/toml_file.hpp"
 
 #include <algorithm>
@@ -117,6 +118,13 @@ class SweepReader {
       fail(leaf.line, place + "." + leaf.key, fmt::format("key given twice (also at line {})", it->second.line));
   }
 
+  /// Where a scenario key is set in the sweep file: ("grid", its line), or ("", 0) if nowhere.
+  [[nodiscard]] std::pair<std::string, std::size_t> owner_of(const std::string& key) const {
+    const auto it = owners_.find(key);
+    if (it == owners_.end()) return {"", 0};
+    return {it->second.place, it->second.line};
+  }
+
   /// A non-empty array of values for one key.
   const toml::array& values(const Leaf& leaf, const std::string& place) const {
     const toml::array* array = leaf.node->as_array();
@@ -226,6 +234,14 @@ SweepDefinition load_sweep(const std::filesystem::path& file) {
   for (const auto& [name, node] : root) sections.emplace_back(std::string(name.str()), &node);
   std::stable_sort(sections.begin(), sections.end(),
                    [](const auto& a, const auto& b) { return line_of(*a.second) < line_of(*b.second); });
+  // Unknown keys first, before any value is read.
+  static const std::vector<std::string> known = {"scenario", "set", "grid", "paired", "case"};
+  for (const auto& [key, node_pointer] : sections)
+    if (std::find(known.begin(), known.end(), key) == known.end())
+      reader.fail(line_of(*node_pointer), key,
+                  "unknown key (" +
+                      did_you_mean(nearest_name(key, known), "expected scenario, set, grid, paired, case; see docs/sweep.md") +
+                      ")");
   for (const auto& [key, node_pointer] : sections) {
     const toml::node& node = *node_pointer;
     if (key == "scenario") {
@@ -233,10 +249,15 @@ SweepDefinition load_sweep(const std::filesystem::path& file) {
       if (!path || path->empty()) reader.fail(line_of(node), "scenario", "expected the base scenario's path (a string)");
       sweep.scenario = std::filesystem::path(*path).is_absolute() ? std::filesystem::path(*path)
                                                                   : file.parent_path() / *path;
-      if (!std::filesystem::is_regular_file(sweep.scenario))
+      std::error_code error;  // a path the system cannot look up (too long, …) is bad input too
+      const bool found = std::filesystem::is_regular_file(sweep.scenario, error);
+      const bool absent =
+          !error || error == std::errc::no_such_file_or_directory || error == std::errc::not_a_directory;
+      if (!found)
         reader.fail(line_of(node), fmt::format("scenario = {}", quoted(*path)),
-                    fmt::format("no such file ({}; relative paths start at the sweep file's folder)",
-                                sweep.scenario.string()));
+                    absent ? fmt::format("no such file ({}; relative paths start at the sweep file's folder)",
+                                         sweep.scenario.string())
+                           : fmt::format("cannot be read: {}", error.message()));
     } else if (key == "set") {
       if (!node.is_table()) reader.fail(line_of(node), "set", "expected a table of key = value");
       for (const Leaf& leaf : leaves(*node.as_table())) {
@@ -249,8 +270,6 @@ SweepDefinition load_sweep(const std::filesystem::path& file) {
       read_paired(reader, node, dimensions);
     } else if (key == "case") {
       read_cases(reader, node, dimensions);
-    } else {
-      reader.fail(line_of(node), key, "unknown key (expected scenario, set, grid, paired, case; see docs/sweep.md)");
     }
   }
   if (sweep.scenario.empty()) reader.fail(1, "scenario", "missing (required: the base scenario's path)");
@@ -280,6 +299,11 @@ SweepDefinition load_sweep(const std::filesystem::path& file) {
     try {
       (void)load_scenario(sweep.scenario, sweep.overrides(c));
     } catch (const ScenarioError& e) {
+      // An error about a key this file sets names the line that sets it.
+      const auto [place, line] = reader.owner_of(e.overridden_key());
+      if (line > 0)
+        throw ScenarioError(fmt::format("{}:{}: {}.{}: case {}: {}", file.string(), line, place, e.overridden_key(), c.id,
+                                        e.what()));
       throw ScenarioError(fmt::format("{}: case {}: {}", file.string(), c.id, e.what()));
     }
   }
