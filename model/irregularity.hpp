@@ -8,7 +8,7 @@
 // - S(Ω) is the ONE-SIDED PSD over Ω > 0 in m²/(rad/m): the variance of the profile in a
 //   band is ∫ S(Ω) dΩ over it, with no factor 2 or 2π. This is the FRA formulas' own
 //   convention (Hamid & Yang 1981, S in cm²/(rad/m), converted here by 1 cm² = 1e-4 m²),
-//   and the one that reproduces the check values of shared/reference/parameters.md §4:
+//   and the one that reproduces the check values of docs/irregularity.md:
 //   class 6 over wavelengths 1–50 m gives 2.2988 mm RMS, 1–30 m 1.6392 mm, class 5
 //   vertical 1–50 m 5.7146 mm. (Read as two-sided, the same numbers would give √2 less;
 //   as a density per cycle/m, √(2π) more.)

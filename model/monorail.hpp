@@ -6,7 +6,7 @@
 // a straight, rigid, smooth track, in each body's track frame (x along the track, y to
 // the left of travel, z up; roll about x, pitch about y, yaw about z).
 //
-// Every parameter carries its provenance from shared/reference/parameters.md:
+// Every parameter carries its provenance (docs/vehicle.md):
 // [S] sourced, [D] derived from sourced values, [E] an engineering estimate to replace
 // with real data.
 

@@ -20,7 +20,7 @@ using namespace closed_forms::curved_beam;
 
 constexpr double inf = std::numeric_limits<double>::infinity();
 
-// PC track beam (tests/support/sections.hpp, shared/reference/parameters.md §2), L = 20 m.
+// PC track beam (tests/support/sections.hpp), L = 20 m.
 constexpr double E = 3.45e10, G = 1.4375e10, I_vertical = 0.2391, I_lateral = 0.0768,
                  J = 0.198, A = 1.275;
 constexpr double EI = E * I_vertical, GJ = G * J, EI_lateral = E * I_lateral, EA = E * A;

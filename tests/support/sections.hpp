@@ -5,7 +5,7 @@
 
 namespace monovbi::testing {
 
-/// The Jiao-Xin PC track beam, solid 0.85 m × 1.5 m (shared/reference/parameters.md §2).
+/// The Jiao-Xin PC track beam, solid 0.85 m × 1.5 m (scenarios/jiaoxin.toml, [bridge.section]).
 inline SectionProperties pc_track_beam() {
   SectionProperties s;
   s.E = 3.45e10;

@@ -1,6 +1,6 @@
 #!/usr/bin/python3
 """The paper's speed and radius studies from their sweeps: PNG plots and a Markdown report
-that states, for each of the five trend claims of shared/reference/validation-targets.md §4,
+that states, for each of the five trend claims of the source paper,
 whether our results reproduce it, with the numbers.
 
     /usr/bin/python3 validation/jiaoxin/analyse.py OUT      # OUT as run_studies.sh wrote it
