@@ -191,7 +191,7 @@ std::vector<Comparison> analytical_cases(const std::filesystem::path& scenarios_
     rows.push_back(
         {"fryba", v * 3.6, fmt::format("mid-span DAF, alpha = {:g}", alpha), "-", exact, daf, 0.005 * exact});
   }
-  // Yang & Yau (1997): peaks while the mass is on the span (validation-targets.md §2).
+  // Yang & Yau (1997): peaks while the mass is on the span (docs/validation.md).
   {
     const Scenario s = load_scenario(scenarios_dir / "yang-yau.toml");
     const CaseRun run = run_scenario(scenarios_dir / "yang-yau.toml", {}, std::nullopt);
@@ -203,7 +203,7 @@ std::vector<Comparison> analytical_cases(const std::filesystem::path& scenarios_
                     max_abs_until(run.result.history, "car1.az", on_span), 0.03 * 0.148});
   }
   // Bare span (pc-span.toml): Euler–Bernoulli and St Venant closed forms, 1 %
-  // (validation-targets.md §3), and the fork-supported arc at R = 150 m (curved_beam.hpp).
+  // (docs/validation.md), and the fork-supported arc at R = 150 m (curved_beam.hpp).
   {
     BridgeSpec spec = load_scenario(scenarios_dir / "pc-span.toml").bridge;
     const SectionProperties& q = spec.section;

@@ -104,7 +104,7 @@ std::vector<double> frequencies_of(const std::vector<Mode>& modes, ModeKind kind
 
 // First three vertical, lateral and torsional frequencies of a bare simply supported
 // (fork-supported) span: within 1 % of the closed forms at 20 elements per span
-// (validation-targets.md §3).
+// (docs/validation.md).
 TEST(Modes, BareSpanFrequenciesMatchClosedForms) {
   const auto s = testing::pc_track_beam();
   const double L = 20.0;

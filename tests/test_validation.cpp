@@ -1,5 +1,5 @@
 // Published benchmarks through the whole chain (scenario → model → integrator → probes),
-// with every integrator at its defaults (validation-targets.md §1–2).
+// with every integrator at its defaults (docs/validation.md).
 
 #include <cmath>
 #include <numbers>

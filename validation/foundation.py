@@ -21,7 +21,7 @@ F1 = OMEGA1 / (2 * math.pi)
 
 
 def fryba_daf(alpha, samples=20000, terms=99):
-    """Frýba's modal series, max over the crossing of w(L/2)/δ_st (validation-targets.md §1)."""
+    """Frýba's modal series, max over the crossing of w(L/2)/δ_st (docs/validation.md)."""
     if alpha == 1.0:
         return 0.5 * (fryba_daf(1 - 1e-6) + fryba_daf(1 + 1e-6))
     v = alpha * 2 * F1 * L

@@ -1,6 +1,6 @@
 #pragma once
 // Frýba's closed form for a constant force crossing a simply supported beam
-// (validation-targets.md §1), on the beam of scenarios/fryba.toml.
+// (docs/validation.md), on the beam of scenarios/fryba.toml.
 
 #include <algorithm>
 #include <cmath>

@@ -127,7 +127,7 @@ def local_maxima(speeds, values):
 
 
 def report(table, R, data):
-    lines = ["## The paper's studies: trend claims (validation-targets.md §4)\n"]
+    lines = ["## The paper's studies: trend claims (docs/validation.md)\n"]
     speeds = sorted(table["irregularity-2"])
 
     def series(name, metric):
