@@ -22,7 +22,7 @@ namespace {
 constexpr double two_pi = 2.0 * std::numbers::pi;
 constexpr double cm2 = 1e-4;  // m² per cm²
 
-// Hamid & Yang (1981) via parameters.md §4: A_v, A_a in cm²·rad/m; Ω_c = 0.8245 rad/m for
+// Hamid & Yang (1981): A_v, A_a in cm²·rad/m; Ω_c = 0.8245 rad/m for
 // every class. (The table's Ω_s belongs to the cross-level spectrum, not modelled here.)
 constexpr std::array<std::array<double, 2>, 6> fra_roughness_cm2{
     {{1.2107, 3.3634}, {1.0181, 1.2107}, {0.6816, 0.4128}, {0.5376, 0.3027}, {0.2095, 0.0762}, {0.0339, 0.0339}}};

@@ -124,7 +124,7 @@ TEST(Modes, BareSpanFrequenciesMatchClosedForms) {
     EXPECT_NEAR(lateral[n - 1] / fl, 1.0, 0.01) << "lateral mode " << n;
     EXPECT_NEAR(torsional[n - 1] / ft, 1.0, 0.01) << "torsional mode " << n;
   }
-  // The first vertical mode of the PC beam is the ≈ 6.3 Hz of parameters.md §2.
+  // The first vertical mode of the PC beam is the ≈ 6.3 Hz expected in scenarios/pc-span.toml.
   EXPECT_NEAR(vertical[0], 6.3, 0.1);
 }
 

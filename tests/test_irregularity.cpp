@@ -56,7 +56,7 @@ double simpson_log(const Spectrum& s, double a, double b, int n = 20000) {
 
 // ---- spectra
 
-// parameters.md §4 check values: with S one-sided over Ω in rad/m (no factor 2 or 2π),
+// The check values of docs/irregularity.md: with S one-sided over Ω in rad/m (no factor 2 or 2π),
 // the closed-form ∫S dΩ gives FRA class 6 over wavelengths 1–50 m 2.30 mm RMS for both the
 // vertical profile and the alignment, 1–30 m 1.64 mm, and class 5 vertical 1–50 m 5.71 mm,
 // each within 0.5 %.

@@ -176,7 +176,7 @@ TEST(Monorail, BodyBounceSwayAndRollMatchHandCalculations) {
   EXPECT_NEAR(body_mode_hz(modes, v, kVertical) / bounce, 1.0, 0.02);
   EXPECT_NEAR(body_mode_hz(modes, v, kLateral) / sway_roll[0], 1.0, 0.02);
   EXPECT_NEAR(body_mode_hz(modes, v, kRoll) / sway_roll[1], 1.0, 0.02);
-  // The preset's intended ranges (parameters.md): bounce ≈ 1.0–1.2 Hz.
+  // The preset's intended ranges (docs/vehicle.md): bounce ≈ 1.0–1.2 Hz.
   EXPECT_GT(bounce, 0.9);
   EXPECT_LT(bounce, 1.3);
   std::cout << "body bounce " << bounce << " Hz, sway " << sway_roll[0] << " Hz, roll " << sway_roll[1] << " Hz\n";

@@ -1,5 +1,5 @@
 // Track irregularity samples over many seeds (label "slow"): the RMS of the spectral-
-// representation samples against parameters.md §4's check values, and the Welch estimate
+// representation samples against the check values of docs/irregularity.md, and the Welch estimate
 // against the target spectrum, each averaged over 50 seeds.
 
 #include <gtest/gtest.h>
@@ -37,7 +37,7 @@ double mean_square(const std::vector<double>& r, std::size_t n) {
 }
 
 // The RMS of a 2000 m sample (N = 2000 components, default grid), averaged over seeds
-// 1 … 50, lies within 2 % of parameters.md §4's check values: FRA class 6 over wavelengths
+// 1 … 50, lies within 2 % of the check values of docs/irregularity.md: FRA class 6 over wavelengths
 // 1–50 m 2.30 mm, for the vertical profile and for the alignment (lateral stream);
 // 1–30 m 1.64 mm (both); class 5 vertical over 1–50 m 5.71 mm. (2000 m is nearly one period
 // 2π/ΔΩ ≈ 2040 m, over which a midpoint-frequency sample's mean square hardly depends on
