@@ -38,6 +38,9 @@ nlohmann::ordered_json make_summary(const Simulation& simulation, const RunResul
     const ReducedBridge* reduced = simulation.system().reduced();
     model["reduction"] = reduced ? "modal" : "none";
     model["unknowns"] = simulation.system().bridge().unknowns();  // of the finite-element bridge
+    model["spans"] = simulation.scenario().bridge.spans.size();
+    model["spans_modelled"] = simulation.system().bridge().span_count();
+    model["spans_reported"] = simulation.reported_spans();
     if (reduced) {
       model["modes_up_to_hz"] = simulation.scenario().reduction->modes_up_to;
       model["coordinates"] = reduced->unknowns();
@@ -48,7 +51,7 @@ nlohmann::ordered_json make_summary(const Simulation& simulation, const RunResul
   }
   nlohmann::ordered_json& bridge = summary["bridge"] = nlohmann::ordered_json::object();
   std::vector<std::string> probes;
-  for (int i = 1; i <= simulation.system().bridge().span_count(); ++i) probes.push_back(fmt::format("span{}.mid", i));
+  for (int i = 1; i <= simulation.reported_spans(); ++i) probes.push_back(fmt::format("span{}.mid", i));
   for (const ObservationPoint& point : simulation.scenario().output.points) probes.push_back(point.name);
   for (const std::string& probe : probes)
     bridge[probe] = {{"uz_max", h.max_abs(probe + ".uz")}, {"uy_max", h.max_abs(probe + ".uy")},
@@ -109,6 +112,10 @@ void write_results(const std::filesystem::path& dir, const RunResult& result, co
 void print_summary(std::ostream& out, const nlohmann::ordered_json& summary) {
   fmt::print(out, "scenario {}  ({:.3f} s simulated, output {} Hz)\n", summary["scenario"]["name"].get<std::string>(),
              summary["scenario"]["duration_s"].get<double>(), summary["scenario"]["output_rate_hz"].get<double>());
+  if (const auto& model = summary["bridge_model"]; model["spans_modelled"] != model["spans"])
+    fmt::print(out, "bridge modelled: spans 1–{} of {} (the train and the output points reach 1–{}; "
+               "bridge.spans_beyond_reach = {} more)\n", model["spans_modelled"].get<int>(), model["spans"].get<int>(),
+               model["spans_reported"].get<int>(), model["spans_modelled"].get<int>() - model["spans_reported"].get<int>());
   if (const auto& model = summary["bridge_model"]; model["reduction"] == "modal")
     fmt::print(out, "bridge reduced: {} modes up to {:g} Hz and {} static corrections, {} coordinates for {} unknowns\n",
                model["modes"].get<int>(), model["modes_up_to_hz"].get<double>(), model["correction_vectors"].get<int>(),

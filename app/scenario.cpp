@@ -361,6 +361,16 @@ void read_reduction(KeyReader& keys, Scenario& scenario) {
   if (kind == "modal") scenario.reduction = spec;
 }
 
+void read_span_window(KeyReader& keys, SpanWindow& window) {
+  const std::string kind = keys.optional_string("bridge.spans_modelled").value_or("reached");
+  if (kind != "reached" && kind != "all") keys.fail("bridge.spans_modelled", "must be \"reached\" or \"all\"");
+  window.all = kind == "all";
+  if (const auto beyond = keys.optional_integer("bridge.spans_beyond_reach")) {
+    if (*beyond < 0 || *beyond > 1000) keys.fail("bridge.spans_beyond_reach", "must be an integer from 0 to 1000 (spans)");
+    window.beyond_reach = static_cast<int>(*beyond);
+  }
+}
+
 void read_vehicle(KeyReader& keys, VehicleSpec& vehicle) {
   const auto type = keys.optional_string("vehicle.type");
   if (!type) keys.fail("vehicle.type", "missing (required: \"monorail\", \"sprung_mass\" or \"moving_force\")");
@@ -733,6 +743,7 @@ Scenario load_scenario(const std::filesystem::path& file, const std::vector<Over
       scenario.rigid_bridge = rigid->value<bool>().value();
     }
     read_reduction(keys, scenario);
+    read_span_window(keys, scenario.spans_modelled);
   });
   stage("alignment", [&] { read_alignment(keys, scenario.bridge); });
   stage("vehicle", [&] {

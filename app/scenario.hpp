@@ -78,6 +78,14 @@ struct IrregularitySpec {
                                              stabilising.value_or("none") == "none"; }
 };
 
+/// The spans a run models (docs/scenario.md): every span, or those the train's head
+/// reaches by the end of the run and the spans of the output points, plus `beyond_reach`
+/// spans after them, so that spans the train never reaches cost nothing.
+struct SpanWindow {
+  bool all = false;      ///< "all" (true) or "reached" (false)
+  int beyond_reach = 6;  ///< spans kept after the last one reached
+};
+
 struct Scenario {
   std::filesystem::path file;
   std::string name;
@@ -86,6 +94,8 @@ struct Scenario {
   /// bridge.reduction = "modal": the bridge in modal coordinates with static correction
   /// (unset: "none", the finite-element model).
   std::optional<ReductionSpec> reduction;
+  /// bridge.spans_modelled, bridge.spans_beyond_reach: which spans the run's model holds.
+  SpanWindow spans_modelled;
   VehicleSpec vehicle;
   IntegratorOptions solver;
   OutputSpec output;

@@ -113,8 +113,54 @@ std::shared_ptr<const TrackIrregularity> make_irregularity(const Scenario& scena
   }
 }
 
-Simulation::Simulation(const Scenario& scenario)
-    : scenario_(scenario), bridge_(std::make_shared<const Bridge>(scenario.bridge)) {
+namespace {
+
+double total_length(const BridgeSpec& spec) {
+  double length = 0.0;
+  for (double L : spec.spans) length += L;
+  return length;
+}
+
+/// Spans 1 … this count are reached: every span, or (SpanWindow "reached") those up to the
+/// last one the train's head reaches by the end of the run or an output point is on.
+int reached_spans(const Scenario& scenario, double speed, double duration) {
+  const auto& spans = scenario.bridge.spans;
+  if (scenario.spans_modelled.all) return static_cast<int>(spans.size());
+  const double head = speed * duration;  // m, the head's station at the end (0 at the bridge start at t = 0)
+  int reached = 0;
+  for (double start = 0.0; reached < static_cast<int>(spans.size()) && start <= head; ++reached) start += spans[reached];
+  for (const ObservationPoint& point : scenario.output.points) reached = std::max(reached, point.span);
+  return reached;
+}
+
+/// The scenario's bridge cut `beyond_reach` spans after the last reached one. Spans further
+/// on are left out, as if at rest: the train's excitation reaches them only through the
+/// piers, and what it loses at the cut's rigid end comes back to the reached spans only
+/// after crossing the spans kept beyond them twice (docs/scenario.md measures it).
+BridgeSpec modelled_bridge(const Scenario& scenario, int reached) {
+  BridgeSpec spec = scenario.bridge;
+  if (scenario.spans_modelled.all) return spec;
+  const auto kept = static_cast<std::size_t>(reached + scenario.spans_modelled.beyond_reach);
+  spec.spans.resize(std::min(spec.spans.size(), kept));
+  return spec;
+}
+
+}  // namespace
+
+Simulation::Simulation(const Scenario& scenario) : scenario_(scenario) {
+  VehicleModel vehicle = make_vehicle(scenario.vehicle, scenario.bridge);
+  const double full_length = total_length(scenario.bridge);
+  const double length = vehicle.length();
+  // The run's end (duration()) and the stations the contacts travel over, from the train's
+  // tail at t = 0 to the head at the end, are those of the whole bridge, whatever spans the
+  // model holds: a shorter model changes nothing else (the irregularity profile included).
+  const double end = scenario.output.duration.value_or((full_length + length) / vehicle.speed);
+  const int reached = reached_spans(scenario, vehicle.speed, end);
+  bridge_ = std::make_shared<const Bridge>(modelled_bridge(scenario, reached));
+  // A cut bridge's buffer spans carry the cut's error, so they get no columns; a bridge
+  // modelled whole reports every span, reached or not.
+  const bool whole = bridge_->span_count() == static_cast<int>(scenario.bridge.spans.size());
+  reported_spans_ = whole ? bridge_->span_count() : reached;
   if (scenario.reduction) {
     try {
       reduced_ = std::make_shared<const ReducedBridge>(bridge_, *scenario.reduction);
@@ -123,12 +169,9 @@ Simulation::Simulation(const Scenario& scenario)
                                       scenario.reduction->modes_up_to, e.what()));
     }
   }
-  VehicleModel vehicle = make_vehicle(scenario.vehicle, scenario.bridge);
-  // Stations the contacts travel over: from the train's tail at t = 0 to the head at the end.
   const double margin = 10.0;  // m, beyond the last contact
-  const double length = vehicle.length();
-  const double end = std::max((bridge_->length() + length) / vehicle.speed, scenario.output.duration.value_or(0.0));
-  irregularity_ = make_irregularity(scenario, -length - margin, vehicle.speed * end + margin);
+  const double travelled = std::max((full_length + length) / vehicle.speed, end);
+  irregularity_ = make_irregularity(scenario, -length - margin, vehicle.speed * travelled + margin);
   system_ = std::make_unique<CoupledSystem>(bridge_, std::move(vehicle), scenario.rigid_bridge, irregularity_,
                                             reduced_);
   add_probes();
@@ -161,7 +204,7 @@ Simulation::Probe Simulation::axis_probe(std::string column, Probe::Quantity qua
 void Simulation::add_probes() {
   using Quantity = Probe::Quantity;
   using Source = Probe::Source;
-  for (int i = 0; i < bridge_->span_count(); ++i) {
+  for (int i = 0; i < reported_spans_; ++i) {
     const double mid = 0.5 * (bridge_->span_start(i) + bridge_->span_start(i + 1));
     const AxisInterpolation vertical = bridge_->interpolate(mid, AxisDirection::vertical);
     const AxisInterpolation lateral = bridge_->interpolate(mid, AxisDirection::lateral);
@@ -205,7 +248,7 @@ void Simulation::add_probes() {
 
 double Simulation::duration() const {
   if (scenario_.output.duration) return *scenario_.output.duration;
-  return (bridge_->length() + system_->vehicle().length()) / system_->vehicle().speed;
+  return (total_length(scenario_.bridge) + system_->vehicle().length()) / system_->vehicle().speed;
 }
 
 std::vector<double> Simulation::output_times() const {

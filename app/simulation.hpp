@@ -39,6 +39,9 @@ class Simulation {
   /// The track irregularity the contacts read (null: smooth).
   [[nodiscard]] const TrackIrregularity* irregularity() const { return irregularity_.get(); }
   [[nodiscard]] const Scenario& scenario() const { return scenario_; }
+  /// Spans 1 … this count have history columns: all of them when the model holds the whole
+  /// bridge; else those the run reaches (SpanWindow), not the buffer of spans beyond them.
+  [[nodiscard]] int reported_spans() const { return reported_spans_; }
   /// s: the output duration (default: until the last contact leaves the last span).
   [[nodiscard]] double duration() const;
   /// Uniform times 0, 1/rate, … up to the duration (its end included).
@@ -73,6 +76,7 @@ class Simulation {
   std::shared_ptr<const TrackIrregularity> irregularity_;
   std::unique_ptr<CoupledSystem> system_;
   std::vector<Probe> probes_;
+  int reported_spans_ = 0;
 };
 
 VehicleModel make_vehicle(const VehicleSpec& spec, const BridgeSpec& bridge);

@@ -96,6 +96,9 @@ def run_once(args, point, frequencies, out):
         # The finite-element bridge unless asked: the reduced one keeps up to 1000 coordinates
         # (about 50 spans of the default viaduct), which long viaducts exceed.
         "bridge.reduction": args.reduction,
+        # "reached" (the default): the model holds the spans the train reaches and a buffer
+        # of bridge.spans_beyond_reach (6) after them; "all": every span, as before 2026-12-17.
+        "bridge.spans_modelled": args.spans_modelled,
     }
     command = ["/usr/bin/time", "-v", str(args.binary), "run", str(args.scenario), "--quiet", "--out", str(out)]
     for key, value in sets.items():
@@ -114,7 +117,8 @@ def run_once(args, point, frequencies, out):
     rss = re.search(r"Maximum resident set size \(kbytes\): (\d+)", done.stderr)
     cpu = sum(float(re.search(rf"{kind} time \(seconds\): ([0-9.]+)", done.stderr).group(1)) for kind in ("User", "System"))
     summary = json.loads((out / "summary.json").read_text())
-    return {"summary": summary["solver"], "rss_kib": int(rss.group(1)), "elapsed_s": elapsed, "cpu_s": cpu,
+    return {"summary": summary["solver"], "spans_modelled": summary["bridge_model"]["spans_modelled"],
+            "rss_kib": int(rss.group(1)), "elapsed_s": elapsed, "cpu_s": cpu,
             "load": load}
 
 
@@ -173,7 +177,7 @@ def plot(rows, assembly, args, path):
     fig.savefig(path, dpi=120)
 
 
-COLUMNS = ["solver", "spans", "cars", "duration_s", "repeats", "wall_s_median", "wall_s_min", "wall_s_max",
+COLUMNS = ["solver", "spans", "spans_modelled", "cars", "duration_s", "repeats", "wall_s_median", "wall_s_min", "wall_s_max",
            "wall_per_sim_s", "process_elapsed_s", "process_cpu_s", "cpu_per_sim_s", "peak_rss_kib"] + COUNTERS + ["load"]
 
 
@@ -196,7 +200,8 @@ def sweep(args, frequencies, started):
         solver, spans, cars = pt
         r = runs[pt]
         walls = [x["summary"]["wall_s"] for x in r]
-        row = {"solver": solver, "spans": spans, "cars": cars, "duration_s": args.duration, "repeats": len(r),
+        row = {"solver": solver, "spans": spans, "spans_modelled": r[0]["spans_modelled"] if r else "",
+               "cars": cars, "duration_s": args.duration, "repeats": len(r),
                "wall_s_median": statistics.median(walls) if r else math.nan,
                "wall_s_min": min(walls) if r else math.nan, "wall_s_max": max(walls) if r else math.nan,
                "peak_rss_kib": max(x["rss_kib"] for x in r) if r else 0,
@@ -221,7 +226,7 @@ def write_rows(rows, path):
         w = csv.DictWriter(f, fieldnames=COLUMNS)
         w.writeheader()
         for row in rows:
-            w.writerow({k: (f"{row[k]:.6g}" if isinstance(row[k], float) else row[k]) for k in COLUMNS})
+            w.writerow({k: (f"{row[k]:.6g}" if isinstance(row.get(k), float) else row.get(k, "")) for k in COLUMNS})
 
 
 def read_rows(path):
@@ -230,7 +235,7 @@ def read_rows(path):
         for r in csv.DictReader(f):
             row = {k: (r[k] if k == "solver" else float(r[k]) if r[k] not in ("", "nan") else math.nan)
                    for k in r if k in COLUMNS}
-            for k in ["spans", "cars", "repeats", "peak_rss_kib"] + COUNTERS:
+            for k in ["spans", "spans_modelled", "cars", "repeats", "peak_rss_kib"] + COUNTERS:
                 if k in row and not math.isnan(row[k]):
                     row[k] = int(row[k])
             rows.append(derive(row))
@@ -244,11 +249,12 @@ def report(rows, assembly, args, frequencies, seconds):
           f"load (1 min) median {statistics.median(loads):.1f} (range {min(loads):.1f}–{max(loads):.1f}); "
           f"output.duration = {rows[0]['duration_s']:g} s; damping at {frequencies[0]:.3f} / {frequencies[1]:.3f} Hz; "
           f"this invocation {seconds:.0f} s\n")
-    print("| integrator | cars | spans | repeats | solve wall / sim s | process CPU / sim s | CPU / elapsed | "
+    print("| integrator | cars | spans | modelled | repeats | solve wall / sim s | process CPU / sim s | CPU / elapsed | "
           "peak RSS (MiB) | steps | factorizations | symbolic | residuals | nonlinear its |")
-    print("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
+    print("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
     for r in rows:
-        print(f"| {r['solver']} | {r['cars']} | {r['spans']} | {r['repeats']} | {r['wall_per_sim_s']:.3g} | "
+        print(f"| {r['solver']} | {r['cars']} | {r['spans']} | {r.get('spans_modelled', '')} | {r['repeats']} | "
+              f"{r['wall_per_sim_s']:.3g} | "
               f"{r['cpu_per_sim_s']:.3g} | {r['process_cpu_s'] / r['process_elapsed_s']:.2f} | "
               f"{r['peak_rss_kib'] / 1024:.1f} | {r['steps']} | {r['factorizations']} | {r['symbolic_analyses']} | "
               f"{r['residual_evaluations']} | {r['nonlinear_iterations']} |")
@@ -292,6 +298,8 @@ def main():
                    help="irregularity.components at every N: 100 spans need ≥ 2206 for a profile that does not repeat")
     p.add_argument("--repeats", type=int, default=3)
     p.add_argument("--reduction", default="none", choices=["none", "modal"], help="bridge.reduction of every run")
+    p.add_argument("--spans-modelled", default="reached", choices=["reached", "all"],
+                   help="bridge.spans_modelled of every run (\"all\": the sweeps before 2026-12-17)")
     p.add_argument("--single-above", type=float, default=5.0,
                    help="points whose first run takes longer than this (s, process elapsed) run once")
     p.add_argument("--timeout", type=float, default=300.0, help="s per run")

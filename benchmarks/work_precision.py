@@ -152,7 +152,7 @@ def setting_text(s):
 def run_monovbi(args, sets, out):
     command = [args.binary, "run", str(args.scenario), "--quiet", "--out", str(out),
                "--set", f"output.rate={args.rate:g}", "--set", f"output.duration={args.duration:g}"]
-    for s in sets:
+    for s in args.model_set + sets:
         command += ["--set", s]
     done = subprocess.run(command, capture_output=True, text=True, timeout=args.run_timeout)
     if done.returncode != 0:
@@ -760,6 +760,9 @@ def main():
                                      formatter_class=argparse.ArgumentDefaultsHelpFormatter)
     parser.add_argument("--binary", default=str(ROOT / "build" / "monovbi"), help="the monovbi command")
     parser.add_argument("--scenario", default=str(ROOT / "scenarios" / "yang-yau.toml"))
+    parser.add_argument("--model-set", action="append", default=[],
+                        help="a --set KEY=VALUE for every run, the references included: another discrete "
+                             "model, e.g. bridge.reduction=modal")
     parser.add_argument("--results", default=None,
                         help="folder for CSV and PNGs (default benchmarks/results, or "
                              "out/work_precision-quick/results with --quick)")

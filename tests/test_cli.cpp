@@ -101,7 +101,10 @@ TEST(Cli, BadReductionInputIsRefused) {
       {"--set bridge.reduction=modal --set bridge.rigid=true", "bridge.reduction"},
       {"--set bridge.reduction=modal --set bridge.correction_points=50 --set 'bridge.spans=[25.0, 25.0, 25.0, 25.0, "
        "25.0, 25.0, 25.0]'",
-       "1050 correction vectors"}};
+       "1050 correction vectors"},
+      {"--set bridge.spans_modelled=some", "bridge.spans_modelled"},
+      {"--set bridge.spans_beyond_reach=-1", "bridge.spans_beyond_reach"},
+      {"--set bridge.spans_beyond_reach=1.5", "bridge.spans_beyond_reach"}};
   for (const auto& [defect, key] : cases) {
     const Outcome o = monovbi("run " + kScenario + " " + defect + " --out " + out.string());
     EXPECT_EQ(o.exit_code, 2) << defect;
