@@ -53,6 +53,7 @@ nlohmann::ordered_json make_summary(const Simulation& simulation, const RunResul
   std::vector<std::string> probes;
   for (int i = 1; i <= simulation.reported_spans(); ++i) probes.push_back(fmt::format("span{}.mid", i));
   for (const ObservationPoint& point : simulation.scenario().output.points) probes.push_back(point.name);
+  for (const SupportObservationPoint& point : simulation.scenario().output.support_points) probes.push_back(point.name);
   for (const std::string& probe : probes)
     bridge[probe] = {{"uz_max", h.max_abs(probe + ".uz")}, {"uy_max", h.max_abs(probe + ".uy")},
                      {"az_max", h.max_abs(probe + ".az")}, {"ay_max", h.max_abs(probe + ".ay")}};

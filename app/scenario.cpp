@@ -8,6 +8,7 @@
 
 #include <cmath>
 #include <functional>
+#include <map>
 #include <set>
 #include <sstream>
 
@@ -613,9 +614,11 @@ void read_output(KeyReader& keys, OutputSpec& output, const BridgeSpec& bridge) 
     for (std::size_t i = 0; i < points->size(); ++i) {
       const toml::table& table = *points->get(i)->as_table();
       const std::string key = fmt::format("output.points[{}]", i + 1);
+      static const std::set<std::string> allowed{"name", "span", "at", "y", "z", "direction"};
       for (const auto& [field, node] : table)
-        if (field.str() != "name" && field.str() != "span" && field.str() != "at")
-          keys.fail("output.points", fmt::format("point {}: unknown key '{}' (allowed: name, span, at)", i + 1, field.str()));
+        if (!allowed.contains(std::string(field.str())))
+          keys.fail("output.points", fmt::format("point {}: unknown key '{}' (allowed: name, span, at, y, z, direction)",
+                                                 i + 1, field.str()));
       const auto name = table["name"].value<std::string>();
       const auto span = table["span"].value<std::int64_t>();
       const auto at = table["at"].value<double>();
@@ -628,7 +631,89 @@ void read_output(KeyReader& keys, OutputSpec& output, const BridgeSpec& bridge) 
                                                bridge.spans.size()));
       if (!table["at"].is_number() || !at || !(*at >= 0.0 && *at <= 1.0))
         keys.fail("output.points", fmt::format("point {} ({}): at must be a fraction of the span in [0, 1]", i + 1, *name));
-      output.points.push_back({*name, static_cast<int>(*span), *at});
+      ObservationPoint point;
+      point.name = *name, point.span = static_cast<int>(*span), point.at = *at;
+      // The offset lies on or inside the girder's outline (a rectangle around the centroid).
+      const auto offset = [&](const char* axis, double half, const char* extent) {
+        if (!table.contains(axis)) return 0.0;
+        const auto value = table[axis].value<double>();
+        if (!table[axis].is_number() || !value || !std::isfinite(*value))
+          keys.fail("output.points", fmt::format("point {} ({}): {} must be a number (m)", i + 1, *name, axis));
+        if (std::abs(*value) > half * (1 + 1e-12))
+          keys.fail("output.points", fmt::format("point {} ({}): {} = {} m lies outside the girder's section "
+                                                 "({} within ±{} m, half its {})", i + 1, *name, axis, *value, axis,
+                                                 half, extent));
+        return *value;
+      };
+      point.y = offset("y", 0.5 * bridge.outline.width, "width");
+      point.z = offset("z", 0.5 * bridge.outline.depth, "depth");
+      if (table.contains("direction")) {
+        static const std::map<std::string, SensorDirection, std::less<>> directions{
+            {"lateral", SensorDirection::lateral}, {"vertical", SensorDirection::vertical},
+            {"section_lateral", SensorDirection::section_lateral}, {"section_normal", SensorDirection::section_normal},
+            {"tangent", SensorDirection::tangent}};
+        const auto text = table["direction"].value<std::string>();
+        const auto found = text ? directions.find(*text) : directions.end();
+        if (found == directions.end())
+          keys.fail("output.points", fmt::format("point {} ({}): direction {} must be \"lateral\", \"vertical\", "
+                                                 "\"section_lateral\", \"section_normal\" or \"tangent\"", i + 1,
+                                                 *name, text ? "\"" + *text + "\"" : "(not a string)"));
+        point.direction = found->second;
+      }
+      output.points.push_back(point);
+    }
+  }
+  if (const toml::array* points = keys.optional_table_array("output.support_points")) {
+    std::set<std::string> names;
+    for (const ObservationPoint& point : output.points) names.insert(point.name);
+    const int piers = bridge.supports.piers ? static_cast<int>(bridge.spans.size()) - 1 : 0;
+    for (std::size_t i = 0; i < points->size(); ++i) {
+      const toml::table& table = *points->get(i)->as_table();
+      auto fail = [&](const std::string& why) {
+        keys.fail("output.support_points", fmt::format("point {}: {}", i + 1, why));
+      };
+      static const std::set<std::string> allowed{"name", "pier", "location", "x", "y", "z", "direction"};
+      for (const auto& [field, node] : table)
+        if (!allowed.contains(std::string(field.str())))
+          fail(fmt::format("unknown key '{}' (allowed: name, pier, location, x, y, z, direction)", field.str()));
+      SupportObservationPoint point;
+      const auto name = table["name"].value<std::string>();
+      if (!name || name->empty() || name->find_first_of(",.\" ") != std::string::npos)
+        fail("name must be a non-empty string without , . \" or spaces");
+      if (!names.insert(*name).second || name->starts_with("span") || name->starts_with("car"))
+        fail(fmt::format("name \"{}\" is taken (or starts with span/car)", *name));
+      point.name = *name;
+      const auto pier = table["pier"].value<std::int64_t>();
+      if (!table["pier"].is_integer() || !pier || *pier < 1 || *pier > piers)
+        fail(piers == 0 ? fmt::format("({}): the bridge has no piers (bridge.supports.type = \"piers\" with 2 or more "
+                                      "spans)", *name)
+                        : fmt::format("({}): pier must be an integer from 1 to {} (the support lines between spans)",
+                                      *name, piers));
+      point.pier = static_cast<int>(*pier);
+      const std::string location = table["location"].value<std::string>().value_or("pier_top");
+      if (location == "pier_top") point.location = SupportLocation::pier_top;
+      else if (location == "cap_end_outside") point.location = SupportLocation::cap_end_outside;
+      else if (location == "cap_end_inside") point.location = SupportLocation::cap_end_inside;
+      else fail(fmt::format("({}): location \"{}\" must be \"pier_top\", \"cap_end_outside\" or \"cap_end_inside\"",
+                            *name, location));
+      if (point.location != SupportLocation::pier_top && !(bridge.supports.pier.cap_length > 0.0))
+        fail(fmt::format("({}): location \"{}\" needs a cap beam (bridge.piers.cap.length > 0)", *name, location));
+      for (auto [axis, target] : {std::pair{"x", &point.x}, std::pair{"y", &point.y}, std::pair{"z", &point.z}}) {
+        if (!table.contains(axis)) continue;
+        const auto value = table[axis].value<double>();
+        if (!table[axis].is_number() || !value || !std::isfinite(*value) || std::abs(*value) > 50.0)
+          fail(fmt::format("({}): {} must be a number within ±50 (m)", *name, axis));
+        *target = *value;
+      }
+      if (table.contains("direction")) {
+        const auto text = table["direction"].value<std::string>();
+        if (text == "lateral") point.direction = SensorDirection::lateral;
+        else if (text == "vertical") point.direction = SensorDirection::vertical;
+        else if (text == "tangent") point.direction = SensorDirection::tangent;
+        else fail(fmt::format("({}): direction {} must be \"lateral\", \"vertical\" or \"tangent\" (a pier has no "
+                              "canted section)", *name, text ? "\"" + *text + "\"" : "(not a string)"));
+      }
+      output.support_points.push_back(point);
     }
   }
   output.rate = checked(keys, "output.rate", keys.number_or("output.rate", output.rate, "Hz"), positive,
@@ -663,7 +748,9 @@ void check_limits(KeyReader& keys, const Scenario& scenario, bool allow_large_ou
   const double crossing = (length + vehicle.length()) / vehicle.speed;
   const double duration = scenario.output.duration.value_or(crossing);
   const double rows = std::floor(duration * scenario.output.rate) + 1;
-  double columns = 1 + 4 * spans + 4 * static_cast<double>(scenario.output.points.size());
+  double columns = 1 + 4 * spans;
+  for (const ObservationPoint& point : scenario.output.points) columns += point.direction ? 7 : 4;
+  for (const SupportObservationPoint& point : scenario.output.support_points) columns += point.direction ? 7 : 4;
   for (const VehicleBody& body : vehicle.bodies) columns += 2 + 2 * static_cast<double>(body.points.size());
   if (rows > kMaxOutputRows && !allow_large_output)
     keys.fail(scenario.output.duration ? "output.duration" : "output.rate",

@@ -52,14 +52,33 @@ struct VehicleSpec {
 };
 
 /// A user observation point on the girder axis: `[[output.points]] name span at`.
+/// The direction a girder sensor reads (docs/output.md): the level lateral or the global
+/// vertical, or the section's own lateral, normal (both canted with the track) and tangent.
+enum class SensorDirection { lateral, vertical, section_lateral, section_normal, tangent };
+
+/// An [[output.points]] entry: a point of the girder's cross-section at a station.
 struct ObservationPoint {
   std::string name;
   int span = 1;      ///< 1-based
   double at = 0.5;   ///< fraction of the span from its start, [0, 1]
+  double y = 0.0, z = 0.0;  ///< m, from the centroid in the section frame (canted with the track)
+  /// Set: the point also reports its displacement, velocity and acceleration along it.
+  std::optional<SensorDirection> direction;
+};
+
+/// An [[output.support_points]] entry: a point of a pier or its cap beam.
+struct SupportObservationPoint {
+  std::string name;
+  int pier = 1;  ///< the support line, 1 = between spans 1 and 2
+  SupportLocation location = SupportLocation::pier_top;
+  double x = 0.0, y = 0.0, z = 0.0;  ///< m, from the node in the pier's level frame
+  /// Set (lateral, vertical or tangent): also the reading along it.
+  std::optional<SensorDirection> direction;
 };
 
 struct OutputSpec {
   std::vector<ObservationPoint> points;
+  std::vector<SupportObservationPoint> support_points;
   double rate = 1000.0;             ///< Hz, uniform output sampling
   std::optional<double> duration;   ///< s; unset: until the vehicle leaves the last span
 };

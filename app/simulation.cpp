@@ -130,6 +130,8 @@ int reached_spans(const Scenario& scenario, double speed, double duration) {
   int reached = 0;
   for (double start = 0.0; reached < static_cast<int>(spans.size()) && start <= head; ++reached) start += spans[reached];
   for (const ObservationPoint& point : scenario.output.points) reached = std::max(reached, point.span);
+  for (const SupportObservationPoint& point : scenario.output.support_points)
+    reached = std::max(reached, point.pier + 1);  // the pier under the end of span `pier`
   return reached;
 }
 
@@ -146,6 +148,17 @@ BridgeSpec modelled_bridge(const Scenario& scenario, int reached) {
 }
 
 }  // namespace
+
+SectionPoint sensor_reading(const Bridge& bridge, double s, SensorDirection direction) {
+  switch (direction) {
+    case SensorDirection::vertical: return bridge.axis_point(s, AxisDirection::vertical);
+    case SensorDirection::lateral: return bridge.axis_point(s, AxisDirection::lateral);
+    case SensorDirection::section_lateral: return {0.0, 0.0, 1.0, 0.0};
+    case SensorDirection::section_normal: return {0.0, 0.0, 0.0, 1.0};
+    case SensorDirection::tangent: return {0.0, 0.0, 0.0, 0.0, 1.0};
+  }
+  throw std::logic_error("unknown sensor direction");
+}
 
 Simulation::Simulation(const Scenario& scenario) : scenario_(scenario) {
   VehicleModel vehicle = make_vehicle(scenario.vehicle, scenario.bridge);
@@ -177,8 +190,8 @@ Simulation::Simulation(const Scenario& scenario) : scenario_(scenario) {
   add_probes();
 }
 
-double Simulation::Probe::read(const Vector& u, const Vector& a) const {
-  const Vector& x = quantity == Quantity::displacement ? u : a;
+double Simulation::Probe::read(const Vector& u, const Vector& v, const Vector& a) const {
+  const Vector& x = quantity == Quantity::displacement ? u : quantity == Quantity::velocity ? v : a;
   switch (source) {
     case Source::bridge_axis: return axis.apply(x);
     case Source::unknown: return x[unknown];
@@ -217,12 +230,41 @@ void Simulation::add_probes() {
   for (const ObservationPoint& point : scenario_.output.points) {
     const double s = bridge_->span_start(point.span - 1) +
                      point.at * (bridge_->span_start(point.span) - bridge_->span_start(point.span - 1));
-    const AxisInterpolation vertical = bridge_->interpolate(s, AxisDirection::vertical);
-    const AxisInterpolation lateral = bridge_->interpolate(s, AxisDirection::lateral);
+    // The section point's motion u + θ × r: the lever arm r = (0, y, z) is in every reading.
+    const auto at_point = [&](SectionPoint reading) {
+      reading.offset_y = point.y, reading.offset_z = point.z;
+      return bridge_->interpolate(s, reading);
+    };
+    const AxisInterpolation vertical = at_point(bridge_->axis_point(s, AxisDirection::vertical));
+    const AxisInterpolation lateral = at_point(bridge_->axis_point(s, AxisDirection::lateral));
     probes_.push_back(axis_probe(point.name + ".uz", Quantity::displacement, vertical));
     probes_.push_back(axis_probe(point.name + ".uy", Quantity::displacement, lateral));
     probes_.push_back(axis_probe(point.name + ".az", Quantity::acceleration, vertical));
     probes_.push_back(axis_probe(point.name + ".ay", Quantity::acceleration, lateral));
+    if (!point.direction) continue;
+    const AxisInterpolation along = at_point(sensor_reading(*bridge_, s, *point.direction));
+    probes_.push_back(axis_probe(point.name + ".u", Quantity::displacement, along));
+    probes_.push_back(axis_probe(point.name + ".v", Quantity::velocity, along));
+    probes_.push_back(axis_probe(point.name + ".a", Quantity::acceleration, along));
+  }
+  for (const SupportObservationPoint& point : scenario_.output.support_points) {
+    const Eigen::Vector3d offset(point.x, point.y, point.z);
+    const auto along = [&](const Eigen::Vector3d& direction) {
+      return bridge_->support_reading(point.pier, point.location, offset, direction);
+    };
+    // The pier's level frame: x along the track, y level toward +y, z up.
+    const AxisInterpolation vertical = along(Eigen::Vector3d::UnitZ()), lateral = along(Eigen::Vector3d::UnitY());
+    probes_.push_back(axis_probe(point.name + ".uz", Quantity::displacement, vertical));
+    probes_.push_back(axis_probe(point.name + ".uy", Quantity::displacement, lateral));
+    probes_.push_back(axis_probe(point.name + ".az", Quantity::acceleration, vertical));
+    probes_.push_back(axis_probe(point.name + ".ay", Quantity::acceleration, lateral));
+    if (!point.direction) continue;
+    const AxisInterpolation reading = *point.direction == SensorDirection::tangent ? along(Eigen::Vector3d::UnitX())
+                                      : *point.direction == SensorDirection::lateral ? lateral
+                                                                                    : vertical;
+    probes_.push_back(axis_probe(point.name + ".u", Quantity::displacement, reading));
+    probes_.push_back(axis_probe(point.name + ".v", Quantity::velocity, reading));
+    probes_.push_back(axis_probe(point.name + ".a", Quantity::acceleration, reading));
   }
   const Index v0 = system_->vehicle_begin();
   for (const VehicleBody& body : system_->vehicle().bodies) {
@@ -244,6 +286,18 @@ void Simulation::add_probes() {
         probes_.push_back(std::move(probe));
       }
   }
+}
+
+std::vector<std::string> Simulation::probe_columns() const {
+  std::vector<std::string> columns;
+  for (const Probe& probe : probes_) columns.push_back(probe.column);
+  return columns;
+}
+
+std::vector<double> Simulation::read_probes(const Vector& u, const Vector& v, const Vector& a) const {
+  std::vector<double> values;
+  for (const Probe& probe : probes_) values.push_back(probe.read(u, v, a));
+  return values;
 }
 
 double Simulation::duration() const {
@@ -326,7 +380,7 @@ RunResult Simulation::run() const {
   const Observer observe = [&](double t, const Vector& u, const Vector& v, const Vector& a) {
     std::vector<double> row{t};
     row.reserve(probes_.size() + force_sums.size() + 1);
-    for (const Probe& probe : probes_) row.push_back(probe.read(u, a));
+    for (const Probe& probe : probes_) row.push_back(probe.read(u, v, a));
     if (report_tyres) {
       system_->interaction_forces(t, u, v, forces);
       std::vector<double> tyres{t};

@@ -50,6 +50,11 @@ class Simulation {
   /// The static equilibrium at t = 0 the run starts from (at rest).
   [[nodiscard]] Vector initial_state() const;
 
+  /// The history's columns after t, and their values in one state (u, v, a): what run()
+  /// writes at each output time, without the tyre-force sums.
+  [[nodiscard]] std::vector<std::string> probe_columns() const;
+  [[nodiscard]] std::vector<double> read_probes(const Vector& u, const Vector& v, const Vector& a) const;
+
   /// Runs the scenario's integrator; throws SolverError when it fails.
   [[nodiscard]] RunResult run() const;
 
@@ -58,12 +63,12 @@ class Simulation {
   /// of one unknown (a vehicle body's motion), or of nothing (a body without that motion).
   struct Probe {
     std::string column;
-    enum class Quantity { displacement, acceleration } quantity;
+    enum class Quantity { displacement, velocity, acceleration } quantity;
     enum class Source { bridge_axis, unknown, combination, none } source;
     AxisInterpolation axis{};
     Index unknown = -1;
     std::vector<std::pair<Index, double>> weights{};  // combination, system indices
-    [[nodiscard]] double read(const Vector& u, const Vector& a) const;
+    [[nodiscard]] double read(const Vector& u, const Vector& v, const Vector& a) const;
   };
   void add_probes();
   /// A probe reading the bridge axis through a finite-element row (recovered from the
@@ -80,6 +85,11 @@ class Simulation {
 };
 
 VehicleModel make_vehicle(const VehicleSpec& spec, const BridgeSpec& bridge);
+
+/// The direction of a girder sensor at station s, at the centroid (its offset added by the
+/// caller), in the section frame: the global vertical and the level lateral through the
+/// element's frame, the section's own axes as they are.
+SectionPoint sensor_reading(const Bridge& bridge, double s, SensorDirection direction);
 
 /// The target spectrum of the scenario's vertical or lateral profile (none when smooth).
 Spectrum profile_spectrum(const Scenario& scenario, ProfileKind kind);

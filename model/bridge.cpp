@@ -165,7 +165,11 @@ void Bridge::build_piers(const BridgeSpec& spec) {
     for (int k = 0; k < pier.elements; ++k)
       add_element(base + k, base + k + 1, &pier_section_, Z.cross(tangent), 0.0, pier.height / pier.elements);
     const int top = base + pier.elements;
+    SupportNodes& sensors = support_nodes_.emplace_back();
+    sensors.top = top;
     if (pier.cap_length > 0.0) {
+      sensors.cap_outside = top + pier.cap_elements;  // the +y side is built first
+      sensors.cap_inside = top + 2 * pier.cap_elements;
       for (double side : {1.0, -1.0}) {
         int previous = top;
         for (int k = 1; k <= pier.cap_elements; ++k) {
@@ -367,24 +371,28 @@ AxisInterpolation Bridge::interpolate(double s, const SectionPoint& point) const
   const HermiteShape shape = hermite_shape(xi, element.chord);
   const double to_station = element.chord / element.length;  // d(chord coordinate)/ds
 
-  // Weights on the element-frame DOFs of d·(u + θ × r) with r = (0, r_y, r_z), d = (0, d_y,
-  // d_z): d_y (v − θx r_z) + d_z (w + θx r_y), with v' = θz and w' = −θy.
+  // Weights on the element-frame DOFs of d·(u + θ × r) with r = (0, r_y, r_z):
+  // d_x (u − v' r_y − w' r_z) + d_y (v − θx r_z) + d_z (w + θx r_y), with v' = θz, w' = −θy.
   Eigen::Matrix<double, 12, 1> value = Eigen::Matrix<double, 12, 1>::Zero(), slope = value;
-  const double dy = point.direction_y, dz = point.direction_z;
+  const double dx = point.direction_x, dy = point.direction_y, dz = point.direction_z;
   const double twist = dz * point.offset_y - dy * point.offset_z;
+  const double lateral_bend = -dx * point.offset_y, vertical_bend = -dx * point.offset_z;  // on v', w'
   const std::array<int, 4> lateral{kUy, kRz, 6 + kUy, 6 + kRz}, vertical{kUz, kRy, 6 + kUz, 6 + kRy};
   const std::array<double, 4> vertical_sign{1.0, -1.0, 1.0, -1.0};
   for (int k = 0; k < 4; ++k) {
-    value[lateral[k]] += dy * shape.value[k];
-    slope[lateral[k]] += dy * shape.slope[k] * to_station;
-    value[vertical[k]] += dz * vertical_sign[k] * shape.value[k];
-    slope[vertical[k]] += dz * vertical_sign[k] * shape.slope[k] * to_station;
+    value[lateral[k]] += dy * shape.value[k] + lateral_bend * shape.slope[k];
+    slope[lateral[k]] += (dy * shape.slope[k] + lateral_bend * shape.curvature[k]) * to_station;
+    value[vertical[k]] += vertical_sign[k] * (dz * shape.value[k] + vertical_bend * shape.slope[k]);
+    slope[vertical[k]] += vertical_sign[k] * (dz * shape.slope[k] + vertical_bend * shape.curvature[k]) * to_station;
   }
   value[kRx] += twist * (1 - xi), value[6 + kRx] += twist * xi;
   slope[kRx] -= twist / element.length, slope[6 + kRx] += twist / element.length;
+  value[kUx] += dx * (1 - xi), value[6 + kUx] += dx * xi;
+  slope[kUx] -= dx / element.length, slope[6 + kUx] += dx / element.length;
   // A DOF takes part when its weight is not identically zero over the element, so that the
   // set of unknowns (the tangent's pattern) depends only on the element.
-  const std::array<bool, 6> used{false, dy != 0.0, dz != 0.0, twist != 0.0, dz != 0.0, dy != 0.0};
+  const bool lateral_used = dy != 0.0 || lateral_bend != 0.0, vertical_used = dz != 0.0 || vertical_bend != 0.0;
+  const std::array<bool, 6> used{dx != 0.0, lateral_used, vertical_used, twist != 0.0, vertical_used, lateral_used};
 
   // Into the nodes' frames through Tᵀ, T block diagonal (one rotation per node for its
   // translations and its rotations): four 3×3 products, not a 12×12 one (this function is a
@@ -446,6 +454,30 @@ int Bridge::nodal_dof(Index i) const { return dof_of_unknown_.at(static_cast<std
 
 bool Bridge::is_substructure(Index i) const {
   return nodes_[dof_of_unknown_.at(static_cast<std::size_t>(i)).first].pier_line > 0;
+}
+
+AxisInterpolation Bridge::support_reading(int line, SupportLocation where, const Eigen::Vector3d& offset,
+                                         const Eigen::Vector3d& direction) const {
+  if (line < 1 || line > static_cast<int>(support_nodes_.size()))
+    throw std::invalid_argument(fmt::format("support line {}: the bridge has {} pier(s)", line, support_nodes_.size()));
+  const SupportNodes& nodes = support_nodes_[static_cast<std::size_t>(line - 1)];
+  const int node = where == SupportLocation::pier_top          ? nodes.top
+                   : where == SupportLocation::cap_end_outside ? nodes.cap_outside
+                                                               : nodes.cap_inside;
+  if (node < 0) throw std::invalid_argument(fmt::format("support line {}: the pier has no cap beam", line));
+  // d·(u + θ × r) = d·u + θ·(r × d), in the node's frame (the pier's level frame).
+  Eigen::Matrix<double, 6, 1> weight;
+  weight << direction, offset.cross(direction);
+  AxisInterpolation row;
+  for (int dof = 0; dof < kDofsPerNode; ++dof) {
+    if (weight[dof] == 0.0) continue;
+    const Index full = static_cast<Index>(node) * kDofsPerNode + dof;
+    for (decltype(transformation_rows_)::InnerIterator it(transformation_rows_, full); it; ++it) {
+      row.unknown[row.count] = it.col(), row.value[row.count] = weight[dof] * it.value();
+      ++row.count;
+    }
+  }
+  return row;
 }
 
 Eigen::Vector3d Bridge::support_force(const Vector& u) const {

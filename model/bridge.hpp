@@ -68,12 +68,15 @@ struct BridgeSpec {
   std::optional<std::array<double, 2>> damping_frequencies;
 };
 
-/// A point rigidly attached to the girder's cross-section, and a direction in the section's
-/// plane, both in the section frame (y lateral, z up, canted with the track): the offset of
+/// A point rigidly attached to the girder's cross-section, and a direction, both in the
+/// section frame (y lateral, z up, canted with the track): the offset of
 /// a running or guide surface from the centroid, and the direction in which a tyre pushes.
 struct SectionPoint {
   double offset_y = 0.0, offset_z = 0.0;        ///< m, from the centroid
-  double direction_y = 0.0, direction_z = 1.0;  ///< unit vector
+  double direction_y = 0.0, direction_z = 1.0;  ///< unit vector (with direction_x)
+  /// Along the element's axis: a sensor's longitudinal reading (the contacts' directions
+  /// lie in the section's plane).
+  double direction_x = 0.0;
 };
 
 /// Displacement of a section point along a direction, at one station, as a combination of
@@ -116,6 +119,11 @@ struct SurfaceRow {
 /// Global directions at the girder axis: vertical = up (Z), lateral = level, to the left
 /// of travel (the outside of a right-hand curve).
 enum class AxisDirection { vertical, lateral };
+
+/// Where a sensor sits on the substructure of one support line: the pier top (the cap's
+/// centre, where the column meets the cap and both spans' bearings are seated) or an end
+/// of the cap beam, on the outside (+y) or the inside (−y) of the curve.
+enum class SupportLocation { pier_top, cap_end_outside, cap_end_inside };
 
 class Bridge {
  public:
@@ -167,6 +175,12 @@ class Bridge {
   /// The longitudinal (along-track) force that the pier under support line `line`
   /// (1 = between spans 1 and 2) receives at its base in the static state u, N.
   [[nodiscard]] double pier_base_longitudinal_force(const Vector& u, int line) const;
+  /// The displacement along `direction` of the point at `offset` (m) from a substructure
+  /// node of support line `line` (1 = between spans 1 and 2), u + θ × r, both vectors in the
+  /// pier's level frame (x along the track, y level toward +y, z up), as a reading of the
+  /// unknowns (`element` −1). Throws std::invalid_argument where there is no such node.
+  [[nodiscard]] AxisInterpolation support_reading(int line, SupportLocation where, const Eigen::Vector3d& offset,
+                                                  const Eigen::Vector3d& direction) const;
   /// The displacement of node DOF (span, node in span, dof) in state u, following ties.
   [[nodiscard]] double girder_dof(const Vector& u, int span, int node, int dof) const;
 
@@ -212,6 +226,10 @@ class Bridge {
   std::vector<Node> nodes_;
   std::vector<Element> elements_;
   std::vector<Tie> ties_;
+  struct SupportNodes {
+    int top = -1, cap_outside = -1, cap_inside = -1;  // -1: none (no cap beam)
+  };
+  std::vector<SupportNodes> support_nodes_;  // per support line − 1
   std::vector<bool> fixed_;                          // per full DOF (node*6 + dof)
   SparseMatrix transformation_;                      // full DOFs → unknowns: u_full = T u
   Eigen::SparseMatrix<double, Eigen::RowMajor, Index> transformation_rows_;

@@ -30,7 +30,8 @@ Eigen::Matrix<double, 6, 1> lumped_nodal_mass(const SectionProperties& section, 
 /// and their derivatives d/ds.
 struct HermiteShape {
   std::array<double, 4> value;
-  std::array<double, 4> slope;
+  std::array<double, 4> slope;      ///< d/dx
+  std::array<double, 4> curvature;  ///< d²/dx²
 };
 HermiteShape hermite_shape(double xi, double length);
 

@@ -213,6 +213,39 @@ TEST_F(ScenarioFile, ObservationPointsAreChecked) {
   expect_error(kValid + "[[output.points]]\nname = \"p1\"\nspan = 3\nat = 0.25\n", {"output.points", "span"});
   expect_error(kValid + "[[output.points]]\nname = \"p1\"\nspan = 1\nat = 1.5\n", {"output.points", "at"});
   expect_error(kValid + point + point, {"output.points", "taken"});
+  // A sensor: an offset within the section's outline (0.85 m × 1.5 m), a known direction.
+  const Scenario sensor = load_scenario(write(kValid + point + "y = -0.425\nz = 0.75\ndirection = \"section_normal\"\n"));
+  EXPECT_DOUBLE_EQ(sensor.output.points[0].y, -0.425);
+  EXPECT_DOUBLE_EQ(sensor.output.points[0].z, 0.75);
+  EXPECT_EQ(sensor.output.points[0].direction, SensorDirection::section_normal);
+  EXPECT_FALSE(s.output.points[0].direction);
+  expect_error(kValid + point + "y = 0.5\n", {"output.points", "y = 0.5 m lies outside"});
+  expect_error(kValid + point + "z = -0.8\n", {"output.points", "z = -0.8 m lies outside"});
+  expect_error(kValid + point + "z = \"top\"\n", {"output.points", "z must be a number"});
+  expect_error(kValid + point + "direction = \"up\"\n", {"output.points", "direction \"up\""});
+  expect_error(kValid + point + "direction = 3\n", {"output.points", "direction (not a string)"});
+  // Points on the substructure: a pier that exists, a known location, a direction a pier has.
+  expect_error(kValid + "[[output.support_points]]\nname = \"p\"\npier = 1\n", {"output.support_points", "no piers"});
+  const std::string jiaoxin = std::string(MONOVBI_SOURCE_DIR) + "/scenarios/jiaoxin.toml";
+  const Scenario piers = load_scenario(
+      jiaoxin, {parse_override("output.support_points=[{name = \"p\", pier = 2, location = \"cap_end_outside\", "
+                               "z = -0.6, direction = \"tangent\"}]")});
+  ASSERT_EQ(piers.output.support_points.size(), 1u);
+  EXPECT_EQ(piers.output.support_points[0].location, SupportLocation::cap_end_outside);
+  EXPECT_DOUBLE_EQ(piers.output.support_points[0].z, -0.6);
+  auto support_error = [&](const std::string& entry, const std::string& fragment) {
+    try {
+      load_scenario(jiaoxin, {parse_override("output.support_points=[{name = \"p\", " + entry + "}]")});
+      ADD_FAILURE() << "no error for " << entry;
+    } catch (const ScenarioError& e) {
+      EXPECT_NE(std::string(e.what()).find(fragment), std::string::npos) << e.what();
+    }
+  };
+  support_error("pier = 3", "pier must be an integer from 1 to 2");
+  support_error("pier = 1, location = \"bearing\"", "location \"bearing\"");
+  support_error("pier = 1, direction = \"section_normal\"", "a pier has no canted section");
+  support_error("pier = 1, z = 1e3", "z must be a number within ±50");
+  support_error("pier = 1, colour = 1", "unknown key 'colour'");
 }
 
 TEST_F(ScenarioFile, MonorailKeysAreChecked) {
