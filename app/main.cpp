@@ -14,6 +14,7 @@
 #include <fmt/format.h>
 #include <fmt/ostream.h>
 
+#include "app/error_estimate.hpp"
 #include "app/output.hpp"
 #include "app/scenario.hpp"
 #include "app/simulation.hpp"
@@ -37,6 +38,7 @@ struct RunArguments {
   std::string out;
   bool quiet = false;
   bool force = false;
+  int error_estimate = 0;  ///< runs in all (2 or 3); 0: as the scenario's solver.error_estimate
 };
 
 std::filesystem::path output_dir(const std::string& requested, const Scenario& scenario) {
@@ -84,11 +86,14 @@ int run_command(const RunArguments& args) {
   const Scenario scenario = load_scenario(args.scenario, overrides_from(args.sets, args.solver), args.force);
   const Simulation simulation(scenario);
   const RunResult result = simulation.run();
-  const nlohmann::ordered_json summary = make_summary(simulation, result);
+  nlohmann::ordered_json summary = make_summary(simulation, result);
+  if (const int runs = args.error_estimate ? args.error_estimate : scenario.error_estimate_runs; runs > 0)
+    summary["error_estimate"] = estimate_errors(simulation, summary, runs, args.quiet ? nullptr : &std::cerr);
   const auto dir = output_dir(args.out, scenario);
   write_results(dir, result, summary);
   if (!args.quiet) {
     print_summary(std::cout, summary);
+    print_error_estimate(std::cout, summary);
     fmt::print("\nwrote {}/history.csv{} and summary.json\n", dir.string(), result.tyres.columns.empty() ? "" : ", tyres.csv");
   }
   return 0;
@@ -242,6 +247,10 @@ int main(int argc, char** argv) {
   run->add_option("--out", run_args.out, "Output folder (default out/<name>/)");
   run->add_flag("--quiet", run_args.quiet, "Print nothing on success");
   run->add_flag("--force", run_args.force, "Allow more than 10^7 history rows (docs/reliability.md)");
+  run->add_flag("--error-estimate{2}", run_args.error_estimate,
+                "Rerun at Δt/2 (=3: and Δt/4), or rtol/10 (=3: and rtol/100), and estimate each peak's error "
+                "(docs/output.md)")
+      ->check(CLI::IsMember({2, 3}));
 
   ModesArguments modes_args;
   CLI::App* modes = app.add_subcommand("modes", "Natural frequencies and mode shapes of the bridge");
@@ -276,6 +285,12 @@ int main(int argc, char** argv) {
   validate->add_option("--tolerance", validate_args.tolerance, "Relative tolerance where the file gives none (0.1)");
   validate->add_option("--out", validate_args.out, "Output folder (default out/validate/)");
   validate->add_flag("!--no-plot", validate_args.plot, "Write validation.csv only");
+  validate->add_option("--history", validate_args.history,
+                       "Another code's time history (CSV) to check against a monovbi reference of --scenario");
+  validate->add_option("--reference-solver", validate_args.reference_solver, "--history: ida (default) or arkode");
+  validate->add_option("--reference-rtol", validate_args.reference_rtol, "--history: the reference's rtol (1e-8)");
+  validate->add_option("--shift-tolerance", validate_args.shift_tolerance,
+                       "--history: largest time shift that passes, s (default: one output sample)");
 
   IrregularityArguments irregularity_args;
   CLI::App* irregularity = app.add_subcommand(
@@ -302,7 +317,10 @@ int main(int argc, char** argv) {
     if (*modes) return modes_command(modes_args);
     if (*irregularity) return irregularity_command(irregularity_args);
     if (*sweep) return sweep_command(sweep_args);
-    if (*validate) return validate_command(validate_args, MONOVBI_SOURCE_DIR);
+    if (*validate) {
+      validate_args.tolerance_given = validate->count("--tolerance") > 0;
+      return validate_command(validate_args, MONOVBI_SOURCE_DIR);
+    }
   } catch (const ScenarioError& e) {
     fmt::print(std::cerr, "error: {}\n", e.what());
     return kBadInput;

@@ -266,6 +266,12 @@ const char* si_unit(Quantity quantity) {
   return "";
 }
 
+namespace csv {
+std::vector<std::string> split(const std::string& line) { return split_csv(line); }
+std::optional<double> finite_number(const std::string& field) { return parse_number(field); }
+std::string trimmed(const std::string& line) { return trim(line); }
+}  // namespace csv
+
 const char* to_string(Processing::Metric metric) { return metric == Processing::Metric::peak ? "peak" : "rms"; }
 
 MeasuredRecord read_measured(const std::filesystem::path& file) {

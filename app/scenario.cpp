@@ -471,6 +471,16 @@ void read_solver(KeyReader& keys, IntegratorOptions& solver) {
   }
 }
 
+/// solver.error_estimate: true (2 runs), false (none), or the number of runs, 2 or 3.
+int read_error_estimate(KeyReader& keys) {
+  const toml::node* node = keys.find("solver.error_estimate");
+  if (!node) return 0;
+  if (node->is_boolean()) return node->value<bool>().value() ? 2 : 0;
+  if (node->is_integer() && (node->value<std::int64_t>() == 2 || node->value<std::int64_t>() == 3))
+    return static_cast<int>(node->value<std::int64_t>().value());
+  keys.fail("solver.error_estimate", "expected true, false, 2 or 3 (runs in all: Δt, Δt/2[, Δt/4])");
+}
+
 AlignmentSegmentSpec read_segment(KeyReader& keys, const std::string& key, const toml::table& table) {
   static const std::set<std::string> allowed{"kind", "length", "radius", "direction", "superelevation", "ramp"};
   for (const auto& [name, node] : table)
@@ -748,7 +758,10 @@ Scenario load_scenario(const std::filesystem::path& file, const std::vector<Over
                                 "(bridge.section.depth)", *monorail_parameter(car, name), scenario.bridge.outline.depth));
     }
   });
-  stage("solver", [&] { read_solver(keys, scenario.solver); });
+  stage("solver", [&] {
+    read_solver(keys, scenario.solver);
+    scenario.error_estimate_runs = read_error_estimate(keys);
+  });
   stage("output", [&] { read_output(keys, scenario.output, scenario.bridge); });
   stage("irregularity", [&] { read_irregularity(keys, scenario.irregularity, file); });
   keys.reject_unknown();

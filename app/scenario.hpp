@@ -88,6 +88,9 @@ struct Scenario {
   std::optional<ReductionSpec> reduction;
   VehicleSpec vehicle;
   IntegratorOptions solver;
+  /// solver.error_estimate: runs in all of the error estimate (2 or 3), 0 for none
+  /// (app/error_estimate.hpp).
+  int error_estimate_runs = 0;
   OutputSpec output;
   IrregularitySpec irregularity;
 };

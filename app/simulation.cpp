@@ -243,9 +243,9 @@ Vector Simulation::initial_state() const {
                     "static equilibrium at t = 0: the unilateral tyres' contact set does not settle");
 }
 
-RunResult Simulation::run() const {
+RunResult Simulation::run(const IntegratorOptions& solver) const {
   RunResult result;
-  result.solver_name = scenario_.solver.name;
+  result.solver_name = solver.name;
   result.history.columns.push_back("t");
   for (const Probe& probe : probes_) result.history.columns.push_back(probe.column);
 
@@ -298,7 +298,7 @@ RunResult Simulation::run() const {
     result.history.rows.push_back(std::move(row));
   };
   const Vector zero = Vector::Zero(system_->size());
-  auto integrator = make_integrator(scenario_.solver);
+  auto integrator = make_integrator(solver);
   result.counters = integrator->integrate(*system_, initial_state(), zero, output_times(), observe);
   return result;
 }

@@ -48,7 +48,9 @@ class Simulation {
   [[nodiscard]] Vector initial_state() const;
 
   /// Runs the scenario's integrator; throws SolverError when it fails.
-  [[nodiscard]] RunResult run() const;
+  [[nodiscard]] RunResult run() const { return run(scenario_.solver); }
+  /// The same model with other integrator settings (the error estimate's reruns).
+  [[nodiscard]] RunResult run(const IntegratorOptions& solver) const;
 
  private:
   /// One history column: a displacement or acceleration of the bridge axis at a station,

@@ -13,6 +13,7 @@
 
 #include "analysis/filter.hpp"
 #include "app/comfort_summary.hpp"
+#include "app/history_check.hpp"
 #include "model/modal_analysis.hpp"
 #include "validation/closed_forms/curved_beam.hpp"
 #include "validation/closed_forms/fryba.hpp"
@@ -88,6 +89,11 @@ void check_band_fits(const Processing& p, double fs, const std::string& where) {
 }
 
 double process(const analysis::Record& record, const Processing& p, const std::string& where) {
+  const analysis::Record windowed = filter_and_window(record, p, where);
+  return p.metric == Processing::Metric::peak ? analysis::peak_abs(windowed.x) : analysis::rms(windowed.x);
+}
+
+analysis::Record filter_and_window(const analysis::Record& record, const Processing& p, const std::string& where) {
   const double fs = record.sample_rate_hz;
   std::vector<double> x = record.x;
   check_band_fits(p, fs, where);
@@ -104,7 +110,7 @@ double process(const analysis::Record& record, const Processing& p, const std::s
     throw ScenarioError(fmt::format("{}: window [{:g}, {}] s holds no sample of the record ({:g}–{:g} s)", where,
                                     p.window.start, p.window.end ? fmt::format("{:g}", *p.window.end) : "end",
                                     record.t0, record.t0 + record.duration()));
-  return p.metric == Processing::Metric::peak ? analysis::peak_abs(windowed.x) : analysis::rms(windowed.x);
+  return windowed;
 }
 
 std::vector<Comparison> compare_history(const std::string& case_name, const MeasuredHistory& measured,
@@ -244,13 +250,14 @@ void write_validation_csv(const std::filesystem::path& dir, const std::vector<Co
   {
     std::ofstream out(temporary);
     if (!out) throw std::runtime_error("cannot write " + temporary.string());
-    fmt::print(out, "case,speed_kmh,quantity,unit,reference,simulated,error,relative_error,tolerance,pass\n");
+    fmt::print(out, "case,speed_kmh,quantity,unit,reference,simulated,error,relative_error,tolerance,pass,"
+               "reference_error\n");
     for (const Comparison& r : rows) {
       const double error = r.simulated - r.reference;
-      fmt::print(out, "\"{}\",{},\"{}\",{},{:.10g},{:.10g},{:.6g},{:.6g},{:.6g},{}\n", r.case_name,
+      fmt::print(out, "\"{}\",{},\"{}\",{},{:.10g},{:.10g},{:.6g},{:.6g},{:.6g},{},{}\n", r.case_name,
                  r.speed_kmh ? fmt::format("{:.6g}", *r.speed_kmh) : "", r.quantity, r.unit, r.reference, r.simulated,
                  error, r.reference != 0 ? error / std::abs(r.reference) : std::nan(""), r.tolerance,
-                 r.pass() ? "PASS" : "FAIL");
+                 r.pass() ? "PASS" : "FAIL", r.reference_error ? fmt::format("{:.6g}", *r.reference_error) : "");
     }
     if (!out.flush()) throw std::runtime_error("cannot write " + temporary.string());
   }
@@ -273,6 +280,7 @@ void print_validation(std::ostream& out, const std::vector<Comparison>& rows) {
 }
 
 int validate_command(const ValidateArguments& args, const std::filesystem::path& source_dir) {
+  if (!args.history.empty()) return check_history_command(args, source_dir);
   const bool single = !args.measured.empty() || !args.scenario.empty();
   if (!args.cases.empty() && single)
     throw ScenarioError("validate: give either a validation file or --measured with --scenario, not both");

@@ -25,6 +25,8 @@ struct Comparison {
   double reference = 0.0;  ///< the measurement or the closed form
   double simulated = 0.0;
   double tolerance = 0.0;  ///< absolute, in unit
+  /// The estimated error of the reference itself (a monovbi reference run), in unit.
+  std::optional<double> reference_error{};
 
   [[nodiscard]] bool pass() const { return std::abs(simulated - reference) <= tolerance; }
 };
@@ -36,6 +38,10 @@ inline constexpr int kValidationFailed = 4;
 /// Throws ScenarioError (naming `where`) when the band does not fit below the rate's Nyquist
 /// frequency or the window holds no sample.
 double process(const analysis::Record& record, const Processing& processing, const std::string& where);
+
+/// The same processing up to the metric: the band-passed record cut to the window.
+analysis::Record filter_and_window(const analysis::Record& record, const Processing& processing,
+                                   const std::string& where);
 
 /// Throws ScenarioError (naming `where`) when a band edge is not below fs/2.
 void check_band_fits(const Processing& processing, double sample_rate_hz, const std::string& where);
@@ -73,9 +79,18 @@ struct ValidateArguments {
   std::vector<double> window;  ///< --window START END (s)
   std::string metric = "peak";
   double tolerance = 0.10;  ///< relative
+  bool tolerance_given = false;  ///< --tolerance was on the command line
   std::string out = "out/validate";
   bool plot = true;
+  // --history: another code's history against a monovbi reference (app/history_check.hpp)
+  std::string history;
+  std::string reference_solver = "ida";
+  double reference_rtol = 1e-8;
+  std::optional<double> shift_tolerance;  ///< s; unset: one sample of the scenario's output
 };
+
+/// --tolerance of a history check when none is given: 1 % of the peak, and 0.01 normalised RMS.
+inline constexpr double kHistoryTolerance = 0.01;
 
 /// Runs the cases (or the analytical ones), prints the table, writes DIR/validation.csv and,
 /// with plot, DIR/validation.png through scripts/plot_validation.py. Returns 0 when every
