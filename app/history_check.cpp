@@ -135,10 +135,15 @@ double cross_correlation_shift(const std::vector<double>& reference, const std::
                                double sample_rate_hz, std::size_t max_lag) {
   const auto n = static_cast<long>(std::min(reference.size(), theirs.size()));
   const long lags = std::min<long>(static_cast<long>(max_lag), n - 1);
+  // Over the samples both cover at this lag, normalised by their energies there: a plain
+  // sum would favour the lags that overlap most (a bias towards 0 for a one-signed signal).
   auto correlation = [&](long lag) {
-    double sum = 0.0;
-    for (long i = std::max(0L, -lag); i < std::min(n, n - lag); ++i) sum += reference[i] * theirs[i + lag];
-    return sum;
+    double product = 0.0, ours = 0.0, them = 0.0;
+    for (long i = std::max(0L, -lag); i < std::min(n, n - lag); ++i) {
+      product += reference[i] * theirs[i + lag];
+      ours += reference[i] * reference[i], them += theirs[i + lag] * theirs[i + lag];
+    }
+    return ours > 0 && them > 0 ? product / std::sqrt(ours * them) : 0.0;
   };
   long best = 0;
   double best_value = correlation(0);

@@ -44,7 +44,8 @@ struct HistoryDifference {
 HistoryDifference compare_histories(const analysis::Record& reference, const analysis::Record& theirs,
                                     const Processing& processing, double max_lag_s, const std::string& where);
 
-/// The lag (s) that maximises Σ reference[i]·theirs[i + lag], refined between samples by a
+/// The lag (s) that maximises the correlation coefficient Σ reference[i]·theirs[i + lag] over the
+/// overlap (normalised by both signals' energies there), refined between samples by a
 /// parabola through the peak and its neighbours; positive when theirs comes later.
 double cross_correlation_shift(const std::vector<double>& reference, const std::vector<double>& theirs,
                                double sample_rate_hz, std::size_t max_lag);
