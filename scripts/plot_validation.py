@@ -3,6 +3,8 @@
 
 One row per comparison: the simulated value over the reference (measurement or closed
 form), with the tolerance band 1 ± tolerance/|reference| shaded; green passes, red fails.
+A row whose reference is 0 (a history check's normalised RMS error or time shift) is
+written as its value beside its tolerance.
 
 Usage: /usr/bin/python3 scripts/plot_validation.py DIR
 """
@@ -34,6 +36,9 @@ def main():
         colour = "tab:green" if r["pass"] == "PASS" else "tab:red"
         if math.isfinite(ratio):
             ax.plot([ratio], [y], "o", color=colour, ms=6)
+        elif reference == 0:  # a difference measure (history checks): its value beside the tolerance
+            ax.text(1.0, y, f" {simulated:.3g} {r['unit']} (tolerance {tolerance:.3g})", color=colour, va="center",
+                    fontsize=8)
         speed = f" @ {float(r['speed_kmh']):.0f} km/h" if r["speed_kmh"] else ""
         labels.append(f"{r['case']}: {r['quantity']}{speed}  [{r['pass']}]")
     ax.axvline(1.0, color="k", lw=0.8)
