@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cmath>
 #include <ostream>
+#include <stdexcept>
 
 #include <fmt/format.h>
 #include <fmt/ostream.h>
@@ -219,8 +220,10 @@ void print_error_estimate(std::ostream& out, const Json& summary) {
              step ? "Richardson extrapolation in the step" : "tolerance refinement", fmt::join(runs, ", "),
              step && e["runs"].size() == 2 ? fmt::format(": formal order {} assumed", e["formal_order"].get<int>()) : "");
   const bool coupling = e.contains("coupling");
-  fmt::print(out, "{:<24}{:<10}{:>14}{:>14}{:>10}{:>8}{}\n", "peak", "", "value", "est. error", "relative", "order",
-             coupling ? fmt::format("{:>16}", "coupling E/100") : "");
+  // With rtol/10 and rtol/100 the ratio of successive changes: 10 where the error ∝ rtol.
+  const bool ratios = !step && e["runs"].size() == 3;
+  fmt::print(out, "{:<24}{:<10}{:>14}{:>14}{:>10}{:>8}{}{}\n", "peak", "", "value", "est. error", "relative", "order",
+             ratios ? fmt::format("{:>10}", "ratio q") : "", coupling ? fmt::format("{:>16}", "coupling E/100") : "");
   for (const char* group : {"bridge", "vehicles"}) {
     if (!e.contains(group)) continue;
     for (const auto& [probe, keys] : e[group].items())
@@ -232,11 +235,13 @@ void print_error_estimate(std::ostream& out, const Json& summary) {
                                  : fmt::format("{:.2f}{}", q["order"].get<double>(), q["order_source"] == "formal" ? "*" : "");
         const std::string relative =
             q["relative"].is_null() ? "-" : fmt::format("{:+.2e}", q["relative"].get<double>());
+        std::string ratio;
+        if (ratios) ratio = q.contains("ratio") ? fmt::format("{:>10.3g}", q["ratio"].get<double>()) : fmt::format("{:>10}", "-");
         std::string effect;
         if (coupling)
           effect = fmt::format("{:>16.3e}", e["coupling"][group][probe][key]["effect"].get<double>());
-        fmt::print(out, "{:<24}{:<10}{:>14.6g}{:>14.3e}{:>10}{:>8}{}\n", probe, key, value, q["estimate"].get<double>(),
-                   relative, order, effect);
+        fmt::print(out, "{:<24}{:<10}{:>14.6g}{:>14.3e}{:>10}{:>8}{}{}\n", probe, key, value, q["estimate"].get<double>(),
+                   relative, order, ratio, effect);
       }
   }
   fmt::print(out, "(SI units as summary.json; * formal order assumed; {:.2f} s of reruns)\n",
