@@ -58,6 +58,8 @@ ForeignHistory read_foreign_history(const std::filesystem::path& file) {
       if (key.starts_with("column ")) {
         const std::string theirs = csv::trimmed(key.substr(7));
         if (theirs.empty() || value.empty()) fail_at(file, number, "expected '# column THEIRS = OURS'");
+        if (!header.empty()) fail_at(file, number, fmt::format("'# column {} = {}' comes after the header (line {})",
+                                                               theirs, value, h.header_line));
         if (!renamed.emplace(theirs, std::pair{number, value}).second)
           fail_at(file, number, fmt::format("column '{}' renamed twice", theirs));
       } else if (key == "sampling_rate_hz" || key == "t0_s") {

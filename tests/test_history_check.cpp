@@ -90,6 +90,7 @@ TEST(ForeignHistory, BadInputNamesFileAndLine) {
       {"missing_column.csv", "# column w_mid = span1.mid.uz\nt,w_centre\n0,0\n0.001,1\n", "missing_column.csv:1:",
        "'w_mid'"},
       {"no_rate.csv", "span1.mid.uz\n0\n1\n", "no_rate.csv:1:", "sampling rate is not in the file"},
+      {"late_rename.csv", "t,w\n0,0\n# column w = span1.mid.uz\n0.001,1\n", "late_rename.csv:3:", "after the header"},
       {"uneven.csv", "t,span1.mid.uz\n0,0\n0.001,1\n0.0025,2\n0.003,3\n", "uneven.csv:4:", "off the uniform grid"},
       {"text_cell.csv", "t,span1.mid.uz\n0,0\n0.001,abc\n", "text_cell.csv:3:", "'abc' is not a finite number"},
       {"nan_cell.csv", "t,span1.mid.uz\n0,0\n0.001,nan\n", "nan_cell.csv:3:", "'nan'"},
