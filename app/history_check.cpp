@@ -290,6 +290,7 @@ int check_history_command(const ValidateArguments& args, const std::filesystem::
   const double duration = simulation.duration();
   const double max_lag_s = 0.25 * duration;
   const double shift_tolerance = args.shift_tolerance.value_or(1.0 / rate);
+  const std::string case_name = theirs.file.stem().string();
   std::vector<QuantityCheck> checks;
   std::vector<Comparison> rows;
   for (std::size_t j = 0; j < theirs.channels.size(); ++j) {
@@ -301,11 +302,11 @@ int check_history_command(const ValidateArguments& args, const std::filesystem::
                                                     p, max_lag_s, where);
     const std::string unit = si_unit(quantity_of(channel));
     QuantityCheck q{channel, {}};
-    q.rows.push_back({"history", std::nullopt, channel + " peak", unit, d.peak_reference, d.peak_theirs,
+    q.rows.push_back({case_name, std::nullopt, channel + " peak", unit, d.peak_reference, d.peak_theirs,
                       p.tolerance * d.peak_reference, std::abs(own.peak_theirs - own.peak_reference) / 9});
-    q.rows.push_back({"history", std::nullopt, channel + " normalised RMS error", "-", 0.0, d.normalised_rms,
+    q.rows.push_back({case_name, std::nullopt, channel + " normalised RMS error", "-", 0.0, d.normalised_rms,
                       p.tolerance, own.normalised_rms / 9});
-    q.rows.push_back({"history", std::nullopt, channel + " time shift", "s", 0.0, d.shift_s, shift_tolerance,
+    q.rows.push_back({case_name, std::nullopt, channel + " time shift", "s", 0.0, d.shift_s, shift_tolerance,
                       std::abs(own.shift_s) / 9});
     rows.insert(rows.end(), q.rows.begin(), q.rows.end());
     checks.push_back(std::move(q));
