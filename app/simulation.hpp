@@ -56,7 +56,9 @@ class Simulation {
   [[nodiscard]] std::vector<double> read_probes(const Vector& u, const Vector& v, const Vector& a) const;
 
   /// Runs the scenario's integrator; throws SolverError when it fails.
-  [[nodiscard]] RunResult run() const;
+  [[nodiscard]] RunResult run() const { return run(scenario_.solver); }
+  /// The same model with other integrator settings (the error estimate's reruns).
+  [[nodiscard]] RunResult run(const IntegratorOptions& solver) const;
 
  private:
   /// One history column: a displacement or acceleration of the bridge axis at a station,
