@@ -15,7 +15,7 @@ shift || true
 targets=("$@")
 if ((${#targets[@]} == 0)); then
   targets=(fuzz_scenario fuzz_sweep fuzz_measured_history fuzz_peak_table fuzz_validation fuzz_profile
-           fuzz_spectrum_table)
+           fuzz_spectrum_table fuzz_foreign_history)
 fi
 
 bash scripts/setup.sh
