@@ -680,7 +680,7 @@ void read_output(KeyReader& keys, OutputSpec& output, const BridgeSpec& bridge) 
     for (std::size_t i = 0; i < points->size(); ++i) {
       const toml::table& table = *points->get(i)->as_table();
       auto fail = [&](const std::string& why) {
-        keys.fail("output.support_points", fmt::format("point {}: {}", i + 1, why));
+        keys.fail("output.support_points", fmt::format("point {}{}", i + 1, why.starts_with("(") ? " " + why : ": " + why));
       };
       static const std::set<std::string> allowed{"name", "pier", "location", "x", "y", "z", "direction"};
       for (const auto& [field, node] : table)
@@ -726,10 +726,67 @@ void read_output(KeyReader& keys, OutputSpec& output, const BridgeSpec& bridge) 
       output.support_points.push_back(point);
     }
   }
+  if (const toml::array* points = keys.optional_table_array("output.car_points")) {
+    for (std::size_t i = 0; i < points->size(); ++i) {
+      const toml::table& table = *points->get(i)->as_table();
+      auto fail = [&](const std::string& why) {
+        keys.fail("output.car_points", fmt::format("point {}{}", i + 1, why.starts_with("(") ? " " + why : ": " + why));
+      };
+      static const std::set<std::string> allowed{"name", "car", "x", "y", "z"};
+      for (const auto& [field, node] : table)
+        if (!allowed.contains(std::string(field.str())))
+          fail(fmt::format("unknown key '{}' (allowed: name, car, x, y, z)", field.str()));
+      CarObservationPoint point;
+      const auto name = table["name"].value<std::string>();
+      if (!name || name->empty() || name->find_first_of(",.\" ") != std::string::npos)
+        fail("name must be a non-empty string without , . \" or spaces");
+      point.name = *name;
+      const auto car = table["car"].value<std::int64_t>();
+      if (!table["car"].is_integer() || !car || *car < 1) fail(fmt::format("({}): car must be a positive integer", *name));
+      point.car = static_cast<int>(*car);
+      for (auto [axis, target] : {std::pair{"x", &point.x}, std::pair{"y", &point.y}, std::pair{"z", &point.z}}) {
+        if (!table.contains(axis)) continue;
+        const auto value = table[axis].value<double>();
+        if (!table[axis].is_number() || !value || !std::isfinite(*value))
+          fail(fmt::format("({}): {} must be a number (m)", *name, axis));
+        *target = *value;
+      }
+      for (const CarObservationPoint& other : output.car_points)
+        if (other.car == point.car && other.name == point.name)
+          fail(fmt::format("({}): car {} has this point twice", *name, point.car));
+      output.car_points.push_back(point);
+    }
+  }
   output.rate = checked(keys, "output.rate", keys.number_or("output.rate", output.rate, "Hz"), positive,
                         "must be positive (Hz)");
   if (auto duration = keys.optional_number("output.duration", "s"))
     output.duration = checked(keys, "output.duration", *duration, positive, "must be positive (s)");
+}
+
+/// [[output.car_points]] against the train: a car that exists, a point inside its body's
+/// envelope (its length and width; up to 5 m above the running surface), a free name.
+void check_car_points(KeyReader& keys, const Scenario& scenario) {
+  const auto& points = scenario.output.car_points;
+  if (points.empty()) return;
+  if (scenario.vehicle.type != VehicleType::monorail)
+    keys.fail("output.car_points", "car points need a monorail train (vehicle.type = \"monorail\")");
+  const std::vector<MonorailCarParameters> cars = monorail_cars(scenario.vehicle);
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const CarObservationPoint& point = points[i];
+    auto fail = [&](const std::string& why) {
+      keys.fail("output.car_points", fmt::format("point {} ({}): {}", i + 1, point.name, why));
+    };
+    if (point.car > static_cast<int>(cars.size()))
+      fail(fmt::format("car {} does not exist: the train has {} car(s)", point.car, cars.size()));
+    const MonorailCarParameters& car = cars[static_cast<std::size_t>(point.car - 1)];
+    if (std::abs(point.x) > 0.5 * car.length)
+      fail(fmt::format("x = {} m lies outside the {} m long body (x within ±{} m of its centre)", point.x, car.length,
+                       0.5 * car.length));
+    if (std::abs(point.y) > 0.5 * car.width)
+      fail(fmt::format("y = {} m lies outside the {} m wide body", point.y, car.width));
+    if (point.z < 0.0 || point.z > 5.0) fail(fmt::format("z = {} m must be from 0 to 5 m above the running surface", point.z));
+    if (point.name == "floor1" || point.name == "floor2") fail("the name is taken (the floor above each bogie)");
+  }
 }
 
 /// The limits of scenario.hpp: bridge unknowns, history rows, irregularity work and memory.
@@ -753,6 +810,7 @@ void check_limits(KeyReader& keys, const Scenario& scenario, bool allow_large_ou
   } catch (const std::invalid_argument& e) {
     keys.fail("vehicle", e.what());
   }
+  check_car_points(keys, scenario);
   double length = 0.0;
   for (double L : bridge.spans) length += L;
   const double crossing = (length + vehicle.length()) / vehicle.speed;
@@ -761,6 +819,7 @@ void check_limits(KeyReader& keys, const Scenario& scenario, bool allow_large_ou
   double columns = 1 + 4 * spans;
   for (const ObservationPoint& point : scenario.output.points) columns += point.direction ? 7 : 4;
   for (const SupportObservationPoint& point : scenario.output.support_points) columns += point.direction ? 7 : 4;
+  columns += 2 * static_cast<double>(scenario.output.car_points.size());
   for (const VehicleBody& body : vehicle.bodies) columns += 2 + 2 * static_cast<double>(body.points.size());
   if (rows > kMaxOutputRows && !allow_large_output)
     keys.fail(scenario.output.duration ? "output.duration" : "output.rate",

@@ -51,7 +51,6 @@ struct VehicleSpec {
   double force = 0.0;      ///< N, downward (moving_force)
 };
 
-/// A user observation point on the girder axis: `[[output.points]] name span at`.
 /// The direction a girder sensor reads (docs/output.md): the level lateral or the global
 /// vertical, or the section's own lateral, normal (both canted with the track) and tangent.
 enum class SensorDirection { lateral, vertical, section_lateral, section_normal, tangent };
@@ -76,9 +75,19 @@ struct SupportObservationPoint {
   std::optional<SensorDirection> direction;
 };
 
+/// An [[output.car_points]] entry: a point of a monorail car's body (a floor position, a seat).
+struct CarObservationPoint {
+  std::string name;
+  int car = 1;  ///< 1-based
+  double x = 0.0;  ///< m, forward of the body's centre of gravity
+  double y = 0.0;  ///< m, toward +y (the outside of a right-hand curve)
+  double z = 0.0;  ///< m, above the running surface
+};
+
 struct OutputSpec {
   std::vector<ObservationPoint> points;
   std::vector<SupportObservationPoint> support_points;
+  std::vector<CarObservationPoint> car_points;
   double rate = 1000.0;             ///< Hz, uniform output sampling
   std::optional<double> duration;   ///< s; unset: until the vehicle leaves the last span
 };

@@ -25,17 +25,21 @@ double History::max_abs(const std::string& name) const {
   return largest;
 }
 
+std::vector<MonorailCarParameters> monorail_cars(const VehicleSpec& spec) {
+  std::vector<MonorailCarParameters> cars;
+  for (int k = 0; k < spec.cars; ++k) {
+    const bool head = k == 0 || k == spec.cars - 1;
+    MonorailCarParameters car = chongqing_jiaoxin_car(head, spec.passenger_density, spec.passenger_mass);
+    for (const auto& [name, value] : spec.parameters) *monorail_parameter(car, name) = value;
+    cars.push_back(car);
+  }
+  return cars;
+}
+
 VehicleModel make_vehicle(const VehicleSpec& spec, const BridgeSpec& bridge) {
   switch (spec.type) {
     case VehicleType::monorail: {
-      std::vector<MonorailCarParameters> cars;
-      for (int k = 0; k < spec.cars; ++k) {
-        const bool head = k == 0 || k == spec.cars - 1;
-        MonorailCarParameters car = chongqing_jiaoxin_car(head, spec.passenger_density, spec.passenger_mass);
-        for (const auto& [name, value] : spec.parameters) *monorail_parameter(car, name) = value;
-        cars.push_back(car);
-      }
-      VehicleModel train = make_monorail_train(cars, spec.speed, bridge.outline.depth / 2);
+      VehicleModel train = make_monorail_train(monorail_cars(spec), spec.speed, bridge.outline.depth / 2);
       for (ContactPoint& contact : train.contacts) contact.unilateral = spec.unilateral_tyres;
       return train;
     }
@@ -162,6 +166,14 @@ SectionPoint sensor_reading(const Bridge& bridge, double s, SensorDirection dire
 
 Simulation::Simulation(const Scenario& scenario) : scenario_(scenario) {
   VehicleModel vehicle = make_vehicle(scenario.vehicle, scenario.bridge);
+  if (!scenario.output.car_points.empty()) {
+    const std::vector<MonorailCarParameters> cars = monorail_cars(scenario.vehicle);
+    for (const CarObservationPoint& point : scenario.output.car_points) {
+      const auto k = static_cast<std::size_t>(point.car - 1);
+      vehicle.bodies.at(k).points.push_back(
+          monorail_body_point(cars.at(k), point.car - 1, point.name, point.x, point.y, point.z));
+    }
+  }
   const double full_length = total_length(scenario.bridge);
   const double length = vehicle.length();
   // The run's end (duration()) and the stations the contacts travel over, from the train's

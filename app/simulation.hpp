@@ -8,6 +8,7 @@
 
 #include "app/scenario.hpp"
 #include "model/coupled_system.hpp"
+#include "model/monorail.hpp"
 #include "solvers/integrator.hpp"
 
 namespace monovbi {
@@ -87,6 +88,8 @@ class Simulation {
 };
 
 VehicleModel make_vehicle(const VehicleSpec& spec, const BridgeSpec& bridge);
+/// The monorail train's cars: the preset (head, middle…, head) with [vehicle.parameters].
+std::vector<MonorailCarParameters> monorail_cars(const VehicleSpec& spec);
 
 /// The direction of a girder sensor at station s, at the centroid (its offset added by the
 /// caller), in the section frame: the global vertical and the level lateral through the

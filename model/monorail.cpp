@@ -87,6 +87,23 @@ std::array<double, 5> point_weights(double a, double b, double c, double d_y, do
   return {d_y, d_z, -d_y * c + d_z * b, -d_z * a, d_y * a};
 }
 
+}  // namespace
+
+VehicleBody::Point monorail_body_point(const MonorailCarParameters& p, int car, std::string name, double x, double y,
+                                       double z) {
+  const Index body = monorail_body_dof(car, 0);
+  const double c = z - p.body_cg_height;
+  const auto vertical = point_weights(x, y, c, 0, 1), lateral = point_weights(x, y, c, 1, 0);
+  VehicleBody::Point point{std::move(name), {}, {}};
+  for (int d = 0; d < 5; ++d) {
+    if (vertical[d] != 0.0) point.vertical.push_back({body + d, vertical[d]});
+    if (lateral[d] != 0.0) point.lateral.push_back({body + d, lateral[d]});
+  }
+  return point;
+}
+
+namespace {
+
 struct TrainBuilder {
   Index unknowns = 0;
   std::vector<Triplet> stiffness, damping;
@@ -150,16 +167,10 @@ VehicleModel make_monorail_train(const std::vector<MonorailCarParameters>& cars,
                                         axis_depth + p.body_cg_height});
     const std::string car_name = fmt::format("car{}", k + 1);
     VehicleBody reported{car_name, body + kVertical, body + kLateral, body + kRoll};
-    for (int j = 0; j < 2; ++j) {  // the floor above each bogie
-      const double x = j == 0 ? p.bogie_half_distance : -p.bogie_half_distance, c = p.floor_height - p.body_cg_height;
-      const auto vertical = point_weights(x, 0.0, c, 0, 1), lateral = point_weights(x, 0.0, c, 1, 0);
-      VehicleBody::Point floor{fmt::format("floor{}", j + 1), {}, {}};
-      for (int d = 0; d < 5; ++d) {
-        if (vertical[d] != 0.0) floor.vertical.push_back({body + d, vertical[d]});
-        if (lateral[d] != 0.0) floor.lateral.push_back({body + d, lateral[d]});
-      }
-      reported.points.push_back(std::move(floor));
-    }
+    for (int j = 0; j < 2; ++j)  // the floor above each bogie
+      reported.points.push_back(monorail_body_point(p, car, fmt::format("floor{}", j + 1),
+                                                    j == 0 ? p.bogie_half_distance : -p.bogie_half_distance, 0.0,
+                                                    p.floor_height));
     b.vehicle.bodies.push_back(std::move(reported));
     for (int d = 0; d < 5; ++d) b.vehicle.unknown_names.push_back(fmt::format("{} body {}", car_name, dof_names[d]));
 

@@ -98,6 +98,12 @@ VehicleModel make_monorail_train(const std::vector<MonorailCarParameters>& cars,
 
 /// Index of car c's (0-based) body DOF d, bogie b (0 front, 1 rear) DOF d in the train.
 [[nodiscard]] inline Index monorail_body_dof(int car, int dof) { return car * kMonorailDofsPerCar + dof; }
+
+/// A point of car `car`'s body (0-based), x forward of its centre of gravity, y toward +y
+/// (the outside of a right-hand curve), z above the running surface (m), rigid with the
+/// body: its vertical and lateral displacement as weights over the vehicle's unknowns.
+VehicleBody::Point monorail_body_point(const MonorailCarParameters& car_parameters, int car, std::string name,
+                                       double x, double y, double z);
 [[nodiscard]] inline Index monorail_bogie_dof(int car, int bogie, int dof) {
   return car * kMonorailDofsPerCar + (bogie == 0 ? kFrontBogie : kRearBogie) + dof;
 }

@@ -246,6 +246,24 @@ TEST_F(ScenarioFile, ObservationPointsAreChecked) {
   support_error("pier = 1, direction = \"section_normal\"", "a pier has no canted section");
   support_error("pier = 1, z = 1e3", "z must be a number within ±50");
   support_error("pier = 1, colour = 1", "unknown key 'colour'");
+  // Points on a car body: a car that exists, inside the body's envelope, a free name.
+  auto car_error = [&](const std::string& entry, const std::string& fragment) {
+    try {
+      load_scenario(jiaoxin, {parse_override("output.car_points=[{name = \"p\", " + entry + "}]")});
+      ADD_FAILURE() << "no error for " << entry;
+    } catch (const ScenarioError& e) {
+      EXPECT_NE(std::string(e.what()).find(fragment), std::string::npos) << e.what();
+    }
+  };
+  car_error("car = 5", "car 5 does not exist: the train has 4 car(s)");
+  car_error("car = 1, x = 8.0", "x = 8 m lies outside the 15.5 m long body");
+  car_error("car = 2, y = -1.6", "y = -1.6 m lies outside the 2.98 m wide body");
+  car_error("car = 1, z = 6.0", "z = 6 m must be from 0 to 5 m");
+  car_error("car = \"one\"", "car must be a positive integer");
+  const Scenario seats = load_scenario(
+      jiaoxin, {parse_override("output.car_points=[{name = \"seat\", car = 4, x = 3.0, y = -1.0, z = 1.6}]")});
+  ASSERT_EQ(seats.output.car_points.size(), 1u);
+  EXPECT_EQ(seats.output.car_points[0].car, 4);
 }
 
 TEST_F(ScenarioFile, MonorailKeysAreChecked) {

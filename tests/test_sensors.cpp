@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include "model/monorail.hpp"
 #include "tests/support/run_scenario.hpp"
 
 namespace monovbi {
@@ -150,6 +151,25 @@ TEST(Sensors, SupportPointsReadTheirNodesMotionWithTheLeverArm) {
   values = simulation.read_probes(u, zero, zero);
   EXPECT_NEAR(reading(simulation, values, "cap.u"), 2e-3, 1e-18);
   EXPECT_NEAR(reading(simulation, values, "above.u"), 0.0, 1e-18);
+}
+
+// A point of a car body moves rigidly with it: on the body's five DOFs (lateral, vertical,
+// roll, pitch, yaw at the centre of gravity, 2.1 m above the running surface) a seat at
+// (x, y, z) reads vertical uz + φ·y − θ·x and lateral uy − φ·(z − 2.1) + ψ·x.
+TEST(Sensors, CarBodyPointsMoveRigidlyWithTheBody) {
+  std::vector<Override> overrides{
+      parse_override("output.car_points=[{name = \"seat\", car = 2, x = -6.0, y = 1.2, z = 1.6}]")};
+  const Simulation simulation(load_scenario(testing::scenario_path("jiaoxin.toml"), overrides));
+  const Index body = simulation.system().vehicle_begin() + monorail_body_dof(1, 0);
+  const double uy = 1e-3, uz = -2e-3, roll = 4e-4, pitch = -3e-4, yaw = 2e-4;
+  Vector a = Vector::Zero(simulation.system().size());
+  a.segment<5>(body) << uy, uz, roll, pitch, yaw;
+  const Vector zero = Vector::Zero(a.size());
+  const std::vector<double> values = simulation.read_probes(zero, zero, a);
+  const double x = -6.0, y = 1.2, height = 1.6 - 2.1;
+  EXPECT_NEAR(reading(simulation, values, "car2.seat.az"), uz + roll * y - pitch * x, 1e-15);
+  EXPECT_NEAR(reading(simulation, values, "car2.seat.ay"), uy - roll * height + yaw * x, 1e-15);
+  EXPECT_EQ(reading(simulation, values, "car1.az"), 0.0);  // another car
 }
 
 }  // namespace
