@@ -58,10 +58,15 @@ nlohmann::ordered_json make_summary(const Simulation& simulation, const RunResul
     bridge[probe] = {{"uz_max", h.max_abs(probe + ".uz")}, {"uy_max", h.max_abs(probe + ".uy")},
                      {"az_max", h.max_abs(probe + ".az")}, {"ay_max", h.max_abs(probe + ".ay")}};
   nlohmann::ordered_json& vehicles = summary["vehicles"] = nlohmann::ordered_json::object();
-  for (const VehicleBody& body : simulation.system().vehicle().bodies)
+  for (const VehicleBody& body : simulation.system().vehicle().bodies) {
     vehicles[body.name] = {{"az_max", h.max_abs(body.name + ".az")}, {"ay_max", h.max_abs(body.name + ".ay")},
                            {"uz_max", h.max_abs(body.name + ".uz")}, {"uy_max", h.max_abs(body.name + ".uy")},
                            {"roll_max", h.max_abs(body.name + ".roll")}};
+    for (const VehicleBody::Point& point : body.points) {
+      const std::string name = body.name + "." + point.name;
+      vehicles[name] = {{"az_max", h.max_abs(name + ".az")}, {"ay_max", h.max_abs(name + ".ay")}};
+    }
+  }
   if (!result.tyres.columns.empty()) {
     nlohmann::ordered_json& tyres = summary["tyres"] = nlohmann::ordered_json::object();
     for (std::size_t j = 1; j < result.tyres.columns.size(); ++j) {
@@ -138,10 +143,13 @@ void print_summary(std::ostream& out, const nlohmann::ordered_json& summary) {
   if (!summary["vehicles"].empty()) {
     fmt::print(out, "\n{:<14}{:>14}{:>14}{:>14}{:>14}{:>15}\n", "vehicle", "az_max (m/s2)", "ay_max (m/s2)",
                "uz_max (mm)", "uy_max (mm)", "roll_max (mrad)");
-    for (const auto& [body, values] : summary["vehicles"].items())
-      fmt::print(out, "{:<14}{:>14.4f}{:>14.4f}{:>14.4f}{:>14.4f}{:>15.4f}\n", body, values["az_max"].get<double>(),
-                 values["ay_max"].get<double>(), 1e3 * values["uz_max"].get<double>(),
-                 1e3 * values["uy_max"].get<double>(), 1e3 * values["roll_max"].get<double>());
+    for (const auto& [body, values] : summary["vehicles"].items()) {
+      fmt::print(out, "{:<14}{:>14.4f}{:>14.4f}", body, values["az_max"].get<double>(), values["ay_max"].get<double>());
+      if (values.contains("uz_max"))  // a body, not one of its points (accelerations only)
+        fmt::print(out, "{:>14.4f}{:>14.4f}{:>15.4f}", 1e3 * values["uz_max"].get<double>(),
+                   1e3 * values["uy_max"].get<double>(), 1e3 * values["roll_max"].get<double>());
+      fmt::print(out, "\n");
+    }
   }
   if (summary.contains("comfort")) print_comfort(out, summary["comfort"]);
   const auto& s = summary["solver"];

@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include "app/output.hpp"
 #include "model/monorail.hpp"
 #include "tests/support/run_scenario.hpp"
 
@@ -170,6 +171,19 @@ TEST(Sensors, CarBodyPointsMoveRigidlyWithTheBody) {
   EXPECT_NEAR(reading(simulation, values, "car2.seat.az"), uz + roll * y - pitch * x, 1e-15);
   EXPECT_NEAR(reading(simulation, values, "car2.seat.ay"), uy - roll * height + yaw * x, 1e-15);
   EXPECT_EQ(reading(simulation, values, "car1.az"), 0.0);  // another car
+}
+
+// The summary gives each body point's acceleration maxima beside its body's.
+TEST(Sensors, CarPointMaximaAreInTheSummary) {
+  std::vector<Override> overrides{parse_override("vehicle.cars=1"), parse_override("output.duration=0.3"),
+                                  parse_override("output.car_points=[{name = \"seat\", car = 1, x = 5.0, z = 1.6}]")};
+  const Simulation simulation(load_scenario(testing::scenario_path("jiaoxin.toml"), overrides));
+  const RunResult run = simulation.run();
+  const nlohmann::ordered_json summary = make_summary(simulation, run);
+  ASSERT_TRUE(summary["vehicles"].contains("car1.seat"));
+  EXPECT_EQ(summary["vehicles"]["car1.seat"]["az_max"].get<double>(), run.history.max_abs("car1.seat.az"));
+  EXPECT_EQ(summary["vehicles"]["car1.floor2"]["ay_max"].get<double>(), run.history.max_abs("car1.floor2.ay"));
+  EXPECT_GT(run.history.max_abs("car1.seat.az"), 0.0);
 }
 
 }  // namespace
