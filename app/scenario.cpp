@@ -569,6 +569,42 @@ void read_alignment(KeyReader& keys, BridgeSpec& bridge) {
   }
 }
 
+/// [irregularity.joints]: per joint, or one value for all; the blend shorter than every span.
+void read_joints(KeyReader& keys, IrregularitySpec& irregularity, const BridgeSpec& bridge) {
+  const char* const keys_of_joints[] = {"irregularity.joints.vertical_step", "irregularity.joints.lateral_step",
+                                        "irregularity.joints.kink", "irregularity.joints.length"};
+  bool any = false;
+  for (const char* key : keys_of_joints) any |= keys.find(key) != nullptr;
+  if (!any) return;
+  const std::size_t joints = bridge.spans.size() - 1;
+  if (joints == 0) keys.fail("irregularity.joints", "a bridge of one span has no joints between spans");
+  IrregularitySpec::Joints values;
+  const auto per_joint = [&](const std::string& key, const char* unit, double limit) {
+    std::vector<double> v;
+    if (const toml::node* node = keys.find(key); node && node->is_number()) v.assign(joints, *keys.optional_number(key, unit));
+    else if (node) v = *keys.optional_numbers(key, unit);
+    else v.assign(joints, 0.0);
+    if (v.size() != joints)
+      keys.fail(key, fmt::format("{} value(s) for the bridge's {} joint(s): give one for all or one per joint",
+                                 v.size(), joints));
+    for (double x : v)
+      if (std::abs(x) > limit) keys.fail(key, fmt::format("{} {} is beyond ±{} {}", x, unit, limit, unit));
+    return v;
+  };
+  values.vertical_step = per_joint("irregularity.joints.vertical_step", "m", 0.05);
+  values.lateral_step = per_joint("irregularity.joints.lateral_step", "m", 0.05);
+  values.kink = per_joint("irregularity.joints.kink", "rad", 0.05);
+  if (auto length = keys.optional_number("irregularity.joints.length", "m")) {
+    double shortest = INFINITY;
+    for (double L : bridge.spans) shortest = std::min(shortest, L);
+    if (!(*length > 0.0) || *length >= shortest)
+      keys.fail("irregularity.joints.length", fmt::format("must be positive and shorter than the shortest span ({} m)",
+                                                          shortest));
+    values.length = *length;
+  }
+  irregularity.joints = values;
+}
+
 void read_irregularity(KeyReader& keys, IrregularitySpec& irregularity, const std::filesystem::path& file) {
   const auto names = spectrum_names();
   auto profile = [&](const std::string& key, std::string& target, std::optional<std::filesystem::path>& table,
@@ -920,7 +956,10 @@ Scenario load_scenario(const std::filesystem::path& file, const std::vector<Over
     scenario.error_estimate_runs = read_error_estimate(keys);
   });
   stage("output", [&] { read_output(keys, scenario.output, scenario.bridge); });
-  stage("irregularity", [&] { read_irregularity(keys, scenario.irregularity, file); });
+  stage("irregularity", [&] {
+    read_irregularity(keys, scenario.irregularity, file);
+    read_joints(keys, scenario.irregularity, scenario.bridge);
+  });
   keys.reject_unknown();
   check_limits(keys, scenario, allow_large_output);
   return scenario;

@@ -102,6 +102,14 @@ struct IrregularitySpec {
   std::optional<std::filesystem::path> measured;  ///< CSV x, vertical, lateral (m): replaces sampling
   std::optional<std::filesystem::path> vertical_table, lateral_table;  ///< CSV (Ω, S) for "table"
   std::optional<std::array<double, 3>> vertical_rational, lateral_rational;  ///< α, β, n for "rational"
+  /// [irregularity.joints]: the steps and kinks at the joints between spans, one value per
+  /// joint (a single value in the file applies to every joint); unset: none.
+  struct Joints {
+    std::vector<double> vertical_step, lateral_step, kink;  ///< m, m, rad
+    double length = 0.3;                                    ///< m, the blend (contact length) [E]
+  };
+  std::optional<Joints> joints;
+  /// No random or measured profile (joints aside).
   [[nodiscard]] bool smooth() const { return !measured && vertical == "none" && lateral == "none" &&
                                              stabilising.value_or("none") == "none"; }
 };

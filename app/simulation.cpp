@@ -197,6 +197,12 @@ Simulation::Simulation(const Scenario& scenario) : scenario_(scenario) {
   const double margin = 10.0;  // m, beyond the last contact
   const double travelled = std::max((full_length + length) / vehicle.speed, end);
   irregularity_ = make_irregularity(scenario, -length - margin, vehicle.speed * travelled + margin);
+  if (const auto& joints = scenario.irregularity.joints) {
+    JointSpec spec{{0.0}, joints->vertical_step, joints->lateral_step, joints->kink, joints->length};
+    for (double L : scenario.bridge.spans) spec.span_starts.push_back(spec.span_starts.back() + L);
+    irregularity_ = std::make_shared<const TrackIrregularity>(
+        (irregularity_ ? *irregularity_ : TrackIrregularity{}).with_joints(spec));
+  }
   system_ = std::make_unique<CoupledSystem>(bridge_, std::move(vehicle), scenario.rigid_bridge, irregularity_,
                                             reduced_);
   add_probes();

@@ -257,6 +257,47 @@ MeasuredProfiles read_measured_profiles(const std::filesystem::path& path);
 /// profile, the guide surfaces' lateral profile and the stabilising surfaces' lateral
 /// profile (the guide one unless given its own). An unset profile is zero everywhere and
 /// costs nothing; a default-constructed TrackIrregularity is a smooth track.
+// ---------------------------------------------------------------------------------------
+// Beam joints
+
+/// The joints between a viaduct's spans, as profiles: at each joint a step of the surface
+/// and an angular kink, every one blended over `length` (the tyres' contact length) by a C²
+/// quintic, so that the tyres cross them smoothly.
+struct JointSpec {
+  std::vector<double> span_starts;  ///< m, stations of the span ends, bridge start and end included
+  /// Per joint (span_starts.size() − 2 values, joint k between spans k and k+1):
+  std::vector<double> vertical_step;  ///< m, the next span's surface higher by this
+  std::vector<double> lateral_step;   ///< m, the next span's guide faces shifted toward +y
+  /// rad: the vertical profile's slope rises by this across the joint, from the spans' shape:
+  /// the cubic per span that vanishes at its ends with end slopes ∓θ/2 at its joints (a
+  /// hogging camber θL/8 high for equal kinks; 0 slope at the abutments).
+  std::vector<double> kink;
+  double length = 0.3;  ///< m, over which each step and kink is blended
+  /// Throws std::invalid_argument naming what is wrong.
+  void validate() const;
+};
+
+/// One direction's joint profile (vertical: steps and kinks; lateral: steps).
+class JointProfile final : public Profile {
+ public:
+  JointProfile(const JointSpec& spec, ProfileKind kind);
+  [[nodiscard]] ProfilePoint at(double x) const override;
+
+ private:
+  std::vector<double> stations_, steps_, kinks_, span_starts_;
+  double length_;
+};
+
+/// The sum of two profiles (a random sample and the joints).
+class SumProfile final : public Profile {
+ public:
+  SumProfile(std::shared_ptr<const Profile> a, std::shared_ptr<const Profile> b) : a_(std::move(a)), b_(std::move(b)) {}
+  [[nodiscard]] ProfilePoint at(double x) const override;
+
+ private:
+  std::shared_ptr<const Profile> a_, b_;
+};
+
 class TrackIrregularity {
  public:
   TrackIrregularity() = default;
@@ -277,6 +318,10 @@ class TrackIrregularity {
   [[nodiscard]] ProfilePoint lateral(double x) const { return read(lateral_, x); }
   [[nodiscard]] ProfilePoint stabilising(double x) const { return read(own_stabilising_ ? stabilising_ : lateral_, x); }
   [[nodiscard]] bool is_smooth() const { return !vertical_ && !lateral_ && !stabilising_; }
+  /// This irregularity with the joints' profiles added: the vertical one to the running
+  /// surface, the lateral one to the guide and the stabilising faces alike (a joint's step
+  /// shifts the whole beam end).
+  [[nodiscard]] TrackIrregularity with_joints(const JointSpec& joints) const;
 
  private:
   static ProfilePoint read(const std::shared_ptr<const Profile>& p, double x) { return p ? p->at(x) : ProfilePoint{}; }

@@ -260,6 +260,27 @@ TEST_F(ScenarioFile, ObservationPointsAreChecked) {
   car_error("car = 2, y = -1.6", "y = -1.6 m lies outside the 2.98 m wide body");
   car_error("car = 1, z = 6.0", "z = 6 m must be from 0 to 5 m");
   car_error("car = \"one\"", "car must be a positive integer");
+  // Joints between spans: one value for all or one per joint, within bounds.
+  const Scenario joints = load_scenario(jiaoxin, {parse_override("irregularity.joints.vertical_step=[0.001, -0.002]"),
+                                                  parse_override("irregularity.joints.kink=0.001")});
+  ASSERT_TRUE(joints.irregularity.joints);
+  EXPECT_EQ(joints.irregularity.joints->vertical_step, (std::vector<double>{0.001, -0.002}));
+  EXPECT_EQ(joints.irregularity.joints->kink, (std::vector<double>{0.001, 0.001}));
+  EXPECT_EQ(joints.irregularity.joints->lateral_step, (std::vector<double>{0.0, 0.0}));
+  EXPECT_DOUBLE_EQ(joints.irregularity.joints->length, 0.3);
+  EXPECT_FALSE(load_scenario(jiaoxin).irregularity.joints);
+  auto joint_error = [&](const std::string& set, const std::string& fragment) {
+    try {
+      load_scenario(jiaoxin, {parse_override(set)});
+      ADD_FAILURE() << "no error for " << set;
+    } catch (const ScenarioError& e) {
+      EXPECT_NE(std::string(e.what()).find(fragment), std::string::npos) << e.what();
+    }
+  };
+  joint_error("irregularity.joints.lateral_step=[0.001]", "1 value(s) for the bridge's 2 joint(s)");
+  joint_error("irregularity.joints.length=-0.1", "irregularity.joints.length");
+  joint_error("irregularity.joints.length=20.0", "shorter than the shortest span");
+  joint_error("irregularity.joints.vertical_step=0.5", "beyond ±0.05 m");
   const Scenario seats = load_scenario(
       jiaoxin, {parse_override("output.car_points=[{name = \"seat\", car = 4, x = 3.0, y = -1.0, z = 1.6}]")});
   ASSERT_EQ(seats.output.car_points.size(), 1u);
