@@ -28,5 +28,11 @@ if(MONOVBI_SLOW_TESTS)
   add_test(NAME JiaoxinStudies.QuickSubset
            COMMAND ${PROJECT_SOURCE_DIR}/validation/jiaoxin/run_studies.sh --quick ${PROJECT_BINARY_DIR}/studies-quick)
   set_tests_properties(JiaoxinStudies.QuickSubset PROPERTIES LABELS slow
-                       ENVIRONMENT "MONOVBI=$<TARGET_FILE:monovbi>")
+                       ENVIRONMENT "MONOVBI=$<TARGET_FILE:monovbi>" FIXTURES_SETUP jiaoxin_studies_quick)
+  # Its trend verdicts and their numbers against the expected ones (not only printed).
+  add_test(NAME JiaoxinStudies.QuickVerdicts
+           COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/validation/jiaoxin/check_verdicts.py
+                   ${PROJECT_BINARY_DIR}/studies-quick/verdicts.json
+                   ${PROJECT_SOURCE_DIR}/validation/jiaoxin/quick_verdicts.json)
+  set_tests_properties(JiaoxinStudies.QuickVerdicts PROPERTIES LABELS slow FIXTURES_REQUIRED jiaoxin_studies_quick)
 endif()

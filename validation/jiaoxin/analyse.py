@@ -6,12 +6,15 @@ whether our results reproduce it, with the numbers.
     /usr/bin/python3 validation/jiaoxin/analyse.py OUT      # OUT as run_studies.sh wrote it
 
 Reads OUT/speed-smooth/sweep.csv, OUT/speed-irregular/sweep.csv (+ sweep_aggregate.csv) and
-OUT/radius/sweep.csv; writes OUT/speed.png, OUT/radius.png, OUT/report.md (also printed).
+OUT/radius/sweep.csv; writes OUT/speed.png, OUT/radius.png (the paper's Figs. 13–16: beam and
+car-body displacements and accelerations against the radius), OUT/report.md (also printed)
+and OUT/verdicts.json (each claim's verdict and numbers, which check_verdicts.py compares).
 The beam's responses are at mid-span of span 2 (the middle of the three 20 m spans); the car
 body's are the largest over the four cars. Nothing is fitted or tuned: a claim that does
 not reproduce is reported as such.
 """
 import csv
+import json
 import math
 import sys
 from pathlib import Path
@@ -36,6 +39,11 @@ def number(row, key):
 
 def car_peak(row, axis):
     return max(number(row, f"car{k}.{axis}_max_m_s2") for k in range(1, CARS + 1))
+
+
+def car_displacement(row, axis):
+    """The largest car-body displacement (m) relative to the track frame, over the four cars."""
+    return max(number(row, f"car{k}.{axis}_max_m") for k in range(1, CARS + 1))
 
 
 def speed_table(out):
@@ -71,6 +79,8 @@ def radius_table(out):
     data = {m: np.array([number(r, key) for r in rows]) for m, (key, _) in BEAM.items()}
     data["car VVA"] = np.array([car_peak(r, "az") for r in rows])
     data["car LVA"] = np.array([car_peak(r, "ay") for r in rows])
+    data["car VVD"] = np.array([car_displacement(r, "uz") for r in rows])
+    data["car LVD"] = np.array([car_displacement(r, "uy") for r in rows])
     return R, data
 
 
@@ -102,8 +112,8 @@ def plot_radius(R, data, path):
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    fig, axes = plt.subplots(2, 3, figsize=(14, 8))
-    for ax, metric in zip(axes.flat, ("VVD", "LVD", "car VVA", "VVA", "LVA", "car LVA")):
+    fig, axes = plt.subplots(2, 4, figsize=(18, 8))
+    for ax, metric in zip(axes.flat, ("VVD", "LVD", "car VVD", "car LVD", "VVA", "LVA", "car VVA", "car LVA")):
         scale, unit = (1e3, "mm") if metric.endswith("D") else (1.0, "m/s²")
         ax.plot(R, scale * data[metric], "k-o", ms=4)
         ax.set_xlabel("curve radius R, m")
@@ -126,7 +136,8 @@ def local_maxima(speeds, values):
     return [speeds[i] for i in range(1, len(speeds) - 1) if values[i] > values[i - 1] and values[i] > values[i + 1]]
 
 
-def report(table, R, data):
+def report(table, R, data, checks):
+    """The Markdown report; `checks` receives each claim's verdict and its numbers."""
     lines = ["## The paper's studies: trend claims (docs/validation.md)\n"]
     speeds = sorted(table["irregularity-2"])
 
@@ -139,6 +150,8 @@ def report(table, R, data):
     ratios1 = {m: [table["irregularity-1"][v][m][0] / table["none"][v][m][0] for v in speeds]
                for m in ("VVA", "LVA", "car VVA", "car LVA")}
     ok1 = all(min(r) > 1.2 for r in ratios.values())
+    checks["1"] = {"verdict": 'reproduced' if ok1 else 'partly reproduced' if any(min(r) > 1.2 for r in ratios.values())
+                   else 'not reproduced', **{f"lowest ratio {m}": min(r) for m, r in ratios.items()}}
     lines.append(f"**1. Track irregularity increases beam and vehicle vibration significantly** — "
                  f"{'reproduced' if ok1 else 'partly reproduced' if any(min(r) > 1.2 for r in ratios.values()) else 'not reproduced'}. "
                  "Peak ratio irregularity-2 / smooth over 10–65 km/h (mean over 3 seeds): " +
@@ -156,6 +169,9 @@ def report(table, R, data):
             verdicts.append(g > 0)
             text.append(f"{name} {m}: {s[0]:.3f} → {s[-1]:.3f} m/s² ({100 * g:+.0f} %/10 km/h), local maxima at "
                         f"{', '.join(f'{p:g}' for p in peaks) or 'none'} km/h")
+    checks["2"] = {"verdict": 'reproduced' if all(verdicts) else 'partly reproduced' if any(verdicts) else 'not reproduced',
+                   **{f"growth {name} {m}": growth(speeds, series(name, m)) for name in IRREGULARITIES
+                      for m in ("VVA", "LVA")}}
     lines.append(f"**2. Mid-span beam accelerations grow with speed and fluctuate near 30 and 60 km/h** — "
                  f"growth {'reproduced' if all(verdicts) else 'partly reproduced' if any(verdicts) else 'not reproduced'} "
                  f"(check the local maxima against 30 and 60 km/h below). " + "; ".join(text) + ".\n")
@@ -163,6 +179,7 @@ def report(table, R, data):
     # 3. LVA above 1.40 m/s² over 40 km/h at R = 150 m (measured)
     above = [(v, table[n][v]["LVA"][2]) for n in IRREGULARITIES for v in speeds if v > 40]
     highest = max(x[1] for x in above)
+    checks["3"] = {"verdict": 'reproduced' if highest > 1.40 else 'not reproduced', "highest LVA above 40 km/h": highest}
     lines.append(f"**3. Measured lateral beam acceleration exceeds 1.40 m/s² above 40 km/h at R = 150 m** — "
                  f"{'reproduced' if highest > 1.40 else 'not reproduced'}: our largest mid-span LVA above 40 km/h is "
                  f"{highest:.3f} m/s² (max over seeds and irregularities), "
@@ -176,6 +193,7 @@ def report(table, R, data):
     ver = series("irregularity-2", "car VVA")
     g_lat, g_ver = growth(speeds, lat), growth(speeds, ver)
     ok4 = g_lat > 0 and abs(g_ver) < abs(g_lat)
+    checks["4"] = {"verdict": 'reproduced' if ok4 else 'not reproduced', "car LVA growth": g_lat, "car VVA growth": g_ver}
     lines.append(f"**4. Vehicle lateral acceleration grows with speed; vertical changes little** — "
                  f"{'reproduced' if ok4 else 'not reproduced'} (irregularity-2, mean over seeds): car LVA "
                  f"{lat[0]:.3f} → {lat[-1]:.3f} m/s² ({100 * g_lat:+.0f} %/10 km/h), car VVA {ver[0]:.3f} → {ver[-1]:.3f} m/s² "
@@ -189,7 +207,7 @@ def report(table, R, data):
         a, b = np.interp(lo, R, x), np.interp(hi, R, x)
         return (a - b) / a if a else math.nan
     parts, steep, flat = [], [], []
-    for m in ("VVD", "LVD", "VVA", "LVA", "car VVA", "car LVA"):
+    for m in ("VVD", "LVD", "VVA", "LVA", "car VVD", "car LVD", "car VVA", "car LVA"):
         d1, d2, d3 = drop(m, R[0], 200.0), drop(m, 200.0, 600.0), drop(m, 600.0, R[-1])
         parts.append(f"{m}: {100 * d1:.0f} % (R {R[0]:g}→200), {100 * d2:.0f} % (200→600), {100 * d3:.0f} % (600→{R[-1]:g})")
         steep.append(d1 > d2 > abs(d3) - 1e-12)
@@ -197,6 +215,8 @@ def report(table, R, data):
     lateral_more = drop("LVA", R[0], R[-1]) > drop("VVA", R[0], R[-1])
     verdict = "reproduced" if all(steep) and all(flat) and lateral_more else \
         "partly reproduced" if any(steep) or lateral_more else "not reproduced"
+    checks["5"] = {"verdict": verdict, **{f"fall {m}": drop(m, R[0], R[-1])
+                                          for m in ("VVD", "LVD", "VVA", "LVA", "car VVD", "car LVD", "car VVA", "car LVA")}}
     lines.append(f"**5. At 50 km/h, smooth: responses fall steeply with R to 200 m, slowly to 600 m, nearly flat beyond; "
                  f"radius matters more laterally** — {verdict}. Falls of the peak: " + "; ".join(parts) +
                  f". Whole range, LVA {100 * drop('LVA', R[0], R[-1]):.0f} % vs VVA {100 * drop('VVA', R[0], R[-1]):.0f} %.\n")
@@ -212,11 +232,12 @@ def report(table, R, data):
                 cells.append(f"{mean:.3f}" + (f" ± {std:.3f}" if n != "none" else ""))
         lines.append(f"| {v:g} | " + " | ".join(cells) + " |")
     lines.append("\n### Radius study (50 km/h, smooth)\n")
-    lines.append("| R m | VVD mm | LVD mm | VVA m/s² | LVA m/s² | car VVA m/s² | car LVA m/s² |")
-    lines.append("|---|---|---|---|---|---|---|")
+    lines.append("| R m | VVD mm | LVD mm | VVA m/s² | LVA m/s² | car VVD mm | car LVD mm | car VVA m/s² | car LVA m/s² |")
+    lines.append("|---|---|---|---|---|---|---|---|---|")
     for i, r in enumerate(R):
         lines.append(f"| {r:g} | {1e3 * data['VVD'][i]:.3f} | {1e3 * data['LVD'][i]:.3f} | {data['VVA'][i]:.4f} | "
-                     f"{data['LVA'][i]:.4f} | {data['car VVA'][i]:.4f} | {data['car LVA'][i]:.4f} |")
+                     f"{data['LVA'][i]:.4f} | {1e3 * data['car VVD'][i]:.3f} | {1e3 * data['car LVD'][i]:.3f} | "
+                     f"{data['car VVA'][i]:.4f} | {data['car LVA'][i]:.4f} |")
     return "\n".join(lines) + "\n"
 
 
@@ -228,8 +249,10 @@ def main():
     R, data = radius_table(out)
     plot_speed(table, out / "speed.png")
     plot_radius(R, data, out / "radius.png")
-    text = report(table, R, data)
+    checks = {}
+    text = report(table, R, data, checks)
     (out / "report.md").write_text(text)
+    (out / "verdicts.json").write_text(json.dumps(checks, indent=2) + "\n")
     print(text)
 
 
