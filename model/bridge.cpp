@@ -380,10 +380,19 @@ AxisInterpolation Bridge::interpolate(double s, const SectionPoint& point) const
   const std::array<int, 4> lateral{kUy, kRz, 6 + kUy, 6 + kRz}, vertical{kUz, kRy, 6 + kUz, 6 + kRy};
   const std::array<double, 4> vertical_sign{1.0, -1.0, 1.0, -1.0};
   for (int k = 0; k < 4; ++k) {
-    value[lateral[k]] += dy * shape.value[k] + lateral_bend * shape.slope[k];
-    slope[lateral[k]] += (dy * shape.slope[k] + lateral_bend * shape.curvature[k]) * to_station;
-    value[vertical[k]] += vertical_sign[k] * (dz * shape.value[k] + vertical_bend * shape.slope[k]);
-    slope[vertical[k]] += vertical_sign[k] * (dz * shape.slope[k] + vertical_bend * shape.curvature[k]) * to_station;
+    value[lateral[k]] += dy * shape.value[k];
+    slope[lateral[k]] += dy * shape.slope[k] * to_station;
+    value[vertical[k]] += dz * vertical_sign[k] * shape.value[k];
+    slope[vertical[k]] += dz * vertical_sign[k] * shape.slope[k] * to_station;
+  }
+  if (dx != 0.0) {  // a sensor along the axis: the bending rotations times the lever arm
+    const std::array<double, 4> curvature = hermite_curvature(xi, element.chord);
+    for (int k = 0; k < 4; ++k) {
+      value[lateral[k]] += lateral_bend * shape.slope[k];
+      slope[lateral[k]] += lateral_bend * curvature[k] * to_station;
+      value[vertical[k]] += vertical_sign[k] * vertical_bend * shape.slope[k];
+      slope[vertical[k]] += vertical_sign[k] * vertical_bend * curvature[k] * to_station;
+    }
   }
   value[kRx] += twist * (1 - xi), value[6 + kRx] += twist * xi;
   slope[kRx] -= twist / element.length, slope[6 + kRx] += twist / element.length;

@@ -43,8 +43,11 @@ Eigen::Matrix<double, 6, 1> lumped_nodal_mass(const SectionProperties& s, double
 HermiteShape hermite_shape(double xi, double h) {
   const double xi2 = xi * xi, xi3 = xi2 * xi;
   return {{1 - 3 * xi2 + 2 * xi3, h * (xi - 2 * xi2 + xi3), 3 * xi2 - 2 * xi3, h * (xi3 - xi2)},
-          {(-6 * xi + 6 * xi2) / h, 1 - 4 * xi + 3 * xi2, (6 * xi - 6 * xi2) / h, 3 * xi2 - 2 * xi},
-          {(-6 + 12 * xi) / (h * h), (-4 + 6 * xi) / h, (6 - 12 * xi) / (h * h), (6 * xi - 2) / h}};
+          {(-6 * xi + 6 * xi2) / h, 1 - 4 * xi + 3 * xi2, (6 * xi - 6 * xi2) / h, 3 * xi2 - 2 * xi}};
+}
+
+std::array<double, 4> hermite_curvature(double xi, double h) {
+  return {(-6 + 12 * xi) / (h * h), (-4 + 6 * xi) / h, (6 - 12 * xi) / (h * h), (6 * xi - 2) / h};
 }
 
 }  // namespace monovbi

@@ -30,9 +30,10 @@ Eigen::Matrix<double, 6, 1> lumped_nodal_mass(const SectionProperties& section, 
 /// and their derivatives d/ds.
 struct HermiteShape {
   std::array<double, 4> value;
-  std::array<double, 4> slope;      ///< d/dx
-  std::array<double, 4> curvature;  ///< d²/dx²
+  std::array<double, 4> slope;  ///< d/dx
 };
 HermiteShape hermite_shape(double xi, double length);
+/// The shape functions' d²/dx², in the same order.
+std::array<double, 4> hermite_curvature(double xi, double length);
 
 }  // namespace monovbi
