@@ -313,16 +313,7 @@ int check_history_command(const ValidateArguments& args, const std::filesystem::
   }
   print_checks(std::cout, checks, theirs,
                fmt::format("{} {} at rtol {:g}", args.scenario, args.reference_solver, args.reference_rtol));
-  const std::filesystem::path dir = args.out;
-  write_validation_csv(dir, rows);
-  if (args.plot) {
-    const std::string command =
-        fmt::format("/usr/bin/python3 '{}/scripts/plot_validation.py' '{}'", source_dir.string(), dir.string());
-    if (std::system(command.c_str()) != 0)
-      throw std::runtime_error("plotting failed (needs /usr/bin/python3 with matplotlib: scripts/setup.sh); "
-                               "validation.csv is complete; rerun with --no-plot for the CSV alone");
-  }
-  fmt::print("wrote {}/validation.csv{}\n", dir.string(), args.plot ? " and validation.png" : "");
+  write_validation_results(args.out, rows, args.plot, source_dir);
   return std::all_of(checks.begin(), checks.end(), [](const QuantityCheck& q) { return q.pass(); }) ? 0
                                                                                                      : kValidationFailed;
 }

@@ -279,6 +279,20 @@ void print_validation(std::ostream& out, const std::vector<Comparison>& rows) {
   fmt::print(out, "\n{} of {} comparisons pass\n", passed, rows.size());
 }
 
+void write_validation_results(const std::filesystem::path& dir, const std::vector<Comparison>& rows, bool plot,
+                              const std::filesystem::path& source_dir) {
+  write_validation_csv(dir, rows);
+  if (plot) {
+    const std::string command =
+        fmt::format("/usr/bin/python3 '{}/scripts/plot_validation.py' '{}'", source_dir.string(), dir.string());
+    if (std::system(command.c_str()) != 0)
+      throw std::runtime_error(
+          "plotting failed (needs /usr/bin/python3 with matplotlib: scripts/setup.sh); "
+          "validation.csv is complete; rerun with --no-plot for the CSV alone");
+  }
+  fmt::print("wrote {}/validation.csv{}\n", dir.string(), plot ? " and validation.png" : "");
+}
+
 int validate_command(const ValidateArguments& args, const std::filesystem::path& source_dir) {
   if (!args.history.empty()) return check_history_command(args, source_dir);
   const bool single = !args.measured.empty() || !args.scenario.empty();
@@ -325,17 +339,7 @@ int validate_command(const ValidateArguments& args, const std::filesystem::path&
       for (const Comparison& r : run_case(c)) rows.push_back(r);
   }
   print_validation(std::cout, rows);
-  const std::filesystem::path dir = args.out;
-  write_validation_csv(dir, rows);
-  if (args.plot) {
-    const std::string command =
-        fmt::format("/usr/bin/python3 '{}/scripts/plot_validation.py' '{}'", source_dir.string(), dir.string());
-    if (std::system(command.c_str()) != 0)
-      throw std::runtime_error(
-          "plotting failed (needs /usr/bin/python3 with matplotlib: scripts/setup.sh); "
-          "validation.csv is complete; rerun with --no-plot for the CSV alone");
-  }
-  fmt::print("wrote {}/validation.csv{}\n", dir.string(), args.plot ? " and validation.png" : "");
+  write_validation_results(args.out, rows, args.plot, source_dir);
   const bool all_pass = std::all_of(rows.begin(), rows.end(), [](const Comparison& r) { return r.pass(); });
   return all_pass ? 0 : kValidationFailed;
 }

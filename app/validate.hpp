@@ -67,6 +67,10 @@ std::vector<Comparison> analytical_cases(const std::filesystem::path& scenarios_
 
 /// DIR/validation.csv, written through a temporary file renamed into place.
 void write_validation_csv(const std::filesystem::path& dir, const std::vector<Comparison>& rows);
+/// write_validation_csv, then with `plot` DIR/validation.png through source_dir's
+/// scripts/plot_validation.py, and the line that names what was written.
+void write_validation_results(const std::filesystem::path& dir, const std::vector<Comparison>& rows, bool plot,
+                              const std::filesystem::path& source_dir);
 void print_validation(std::ostream& out, const std::vector<Comparison>& rows);
 
 /// The command line of `monovbi validate` (docs/measured.md).

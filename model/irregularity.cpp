@@ -612,24 +612,33 @@ JointProfile::JointProfile(const JointSpec& spec, ProfileKind kind)
       span_starts_(spec.span_starts),
       length_(spec.length) {
   spec.validate();
+  passed_steps_.assign(1, 0.0);
+  for (double h : steps_) passed_steps_.push_back(passed_steps_.back() + h);
 }
 
 ProfilePoint JointProfile::at(double x) const {
   ProfilePoint p;
   const double l = length_;
-  for (std::size_t j = 0; j < stations_.size(); ++j) {
+  // The joints whose blend lies behind x add their whole step; at most one blends at x, since
+  // every span is longer than the blend (validate).
+  const auto passed = static_cast<std::size_t>(
+      std::upper_bound(stations_.begin(), stations_.end(), x - 0.5 * l) - stations_.begin());
+  p.value = passed_steps_[passed];
+  if (passed < stations_.size() && x - stations_[passed] > -0.5 * l) {
+    const std::size_t j = passed;
     const double u = x - stations_[j], t = u / l + 0.5;
     const auto [S, dS, d2S] = smoothstep(t);
     // The step, blended: h·S.
     p.value += steps_[j] * S, p.slope += steps_[j] * dS / l, p.curvature += steps_[j] * d2S / (l * l);
-    if (kinks_[j] == 0.0 || std::abs(u) >= 0.5 * l) continue;
-    // The kink's corner replaced by the smooth a(u), a' = 2S − 1, equal to |u| outside the
-    // blend: (θ/2)(a − |u|) added to the spans' cubics below.
-    const double I = t * t * t * t * (2.5 + t * (-3.0 + t));  // ∫₀ᵗ S
-    const double a = l * (2.0 * I - t) + 0.5 * l;
-    p.value += 0.5 * kinks_[j] * (a - std::abs(u));
-    p.slope += 0.5 * kinks_[j] * (2.0 * S - 1.0 - (u > 0.0 ? 1.0 : -1.0));
-    p.curvature += kinks_[j] * dS / l;
+    if (kinks_[j] != 0.0) {
+      // The kink's corner replaced by the smooth a(u), a' = 2S − 1, equal to |u| outside the
+      // blend: (θ/2)(a − |u|) added to the spans' cubics below.
+      const double I = t * t * t * t * (2.5 + t * (-3.0 + t));  // ∫₀ᵗ S
+      const double a = l * (2.0 * I - t) + 0.5 * l;
+      p.value += 0.5 * kinks_[j] * (a - std::abs(u));
+      p.slope += 0.5 * kinks_[j] * (2.0 * S - 1.0 - (u > 0.0 ? 1.0 : -1.0));
+      p.curvature += kinks_[j] * dS / l;
+    }
   }
   // Each span's cubic: zero at its ends, slope +θ/2 after the joint it starts at and −θ/2
   // before the joint it ends at, so that the slope rises by θ across a joint.

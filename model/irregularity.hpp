@@ -285,6 +285,7 @@ class JointProfile final : public Profile {
 
  private:
   std::vector<double> stations_, steps_, kinks_, span_starts_;
+  std::vector<double> passed_steps_;  // [j]: the sum of the first j steps
   double length_;
 };
 

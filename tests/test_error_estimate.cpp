@@ -17,6 +17,7 @@
 
 #include "app/error_estimate.hpp"
 #include "app/output.hpp"
+#include "tests/support/cli.hpp"
 #include "tests/support/run_scenario.hpp"
 
 namespace monovbi {
@@ -156,23 +157,12 @@ TEST(ErrorEstimate, AdaptiveToleranceEstimateWithinFactorThree) {
   expect_within_factor({estimated_and_true(kJiaoxin, "ida", "solver.rtol=1e-4", 2).front()}, 3.0);
 }
 
-struct Outcome {
-  int exit_code;
-  std::string out, err;
-};
+using Outcome = testing::CliOutcome;
 
 Outcome monovbi(const std::string& arguments) {
   const auto dir = std::filesystem::temp_directory_path() / fmt::format("monovbi_estimate_{}", ::getpid());
   std::filesystem::create_directories(dir);
-  const std::string command =
-      fmt::format("{} {} >{} 2>{}", MONOVBI_BINARY, arguments, (dir / "stdout").string(), (dir / "stderr").string());
-  const int status = std::system(command.c_str());
-  auto slurp = [](const std::filesystem::path& p) {
-    std::stringstream s;
-    s << std::ifstream(p).rdbuf();
-    return s.str();
-  };
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(dir / "stdout"), slurp(dir / "stderr")};
+  return testing::run_cli(arguments, dir);
 }
 
 // The command line and the scenario key: summary.json gets error_estimate, stdout its table;

@@ -14,6 +14,7 @@
 #include <sstream>
 
 #include "app/history_check.hpp"
+#include "tests/support/cli.hpp"
 #include "tests/support/run_scenario.hpp"
 
 namespace monovbi {
@@ -33,23 +34,9 @@ fs::path write_file(const std::string& name, const std::string& text) {
   return path;
 }
 
-struct Outcome {
-  int exit_code;
-  std::string out, err;
-};
+using Outcome = testing::CliOutcome;
 
-Outcome monovbi(const std::string& arguments) {
-  const fs::path dir = temp_dir();
-  const std::string command =
-      fmt::format("{} {} >{} 2>{}", MONOVBI_BINARY, arguments, (dir / "stdout").string(), (dir / "stderr").string());
-  const int status = std::system(command.c_str());
-  auto slurp = [](const fs::path& p) {
-    std::stringstream s;
-    s << std::ifstream(p).rdbuf();
-    return s.str();
-  };
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(dir / "stdout"), slurp(dir / "stderr")};
-}
+Outcome monovbi(const std::string& arguments) { return testing::run_cli(arguments, temp_dir()); }
 
 std::string reading_error(const std::string& name, const std::string& text) {
   try {

@@ -233,13 +233,17 @@ TEST_F(ScenarioFile, ObservationPointsAreChecked) {
   ASSERT_EQ(piers.output.support_points.size(), 1u);
   EXPECT_EQ(piers.output.support_points[0].location, SupportLocation::cap_end_outside);
   EXPECT_DOUBLE_EQ(piers.output.support_points[0].z, -0.6);
-  auto support_error = [&](const std::string& entry, const std::string& fragment) {
+  // The error a one-override load of the default scenario gives names `fragment`.
+  auto override_error = [&](const std::string& set, const std::string& fragment) {
     try {
-      load_scenario(jiaoxin, {parse_override("output.support_points=[{name = \"p\", " + entry + "}]")});
-      ADD_FAILURE() << "no error for " << entry;
+      load_scenario(jiaoxin, {parse_override(set)});
+      ADD_FAILURE() << "no error for " << set;
     } catch (const ScenarioError& e) {
       EXPECT_NE(std::string(e.what()).find(fragment), std::string::npos) << e.what();
     }
+  };
+  auto support_error = [&](const std::string& entry, const std::string& fragment) {
+    override_error("output.support_points=[{name = \"p\", " + entry + "}]", fragment);
   };
   support_error("pier = 3", "pier must be an integer from 1 to 2");
   support_error("pier = 1, location = \"bearing\"", "location \"bearing\"");
@@ -248,12 +252,7 @@ TEST_F(ScenarioFile, ObservationPointsAreChecked) {
   support_error("pier = 1, colour = 1", "unknown key 'colour'");
   // Points on a car body: a car that exists, inside the body's envelope, a free name.
   auto car_error = [&](const std::string& entry, const std::string& fragment) {
-    try {
-      load_scenario(jiaoxin, {parse_override("output.car_points=[{name = \"p\", " + entry + "}]")});
-      ADD_FAILURE() << "no error for " << entry;
-    } catch (const ScenarioError& e) {
-      EXPECT_NE(std::string(e.what()).find(fragment), std::string::npos) << e.what();
-    }
+    override_error("output.car_points=[{name = \"p\", " + entry + "}]", fragment);
   };
   car_error("car = 5", "car 5 does not exist: the train has 4 car(s)");
   car_error("car = 1, x = 8.0", "x = 8 m lies outside the 15.5 m long body");
@@ -269,18 +268,10 @@ TEST_F(ScenarioFile, ObservationPointsAreChecked) {
   EXPECT_EQ(joints.irregularity.joints->lateral_step, (std::vector<double>{0.0, 0.0}));
   EXPECT_DOUBLE_EQ(joints.irregularity.joints->length, 0.3);
   EXPECT_FALSE(load_scenario(jiaoxin).irregularity.joints);
-  auto joint_error = [&](const std::string& set, const std::string& fragment) {
-    try {
-      load_scenario(jiaoxin, {parse_override(set)});
-      ADD_FAILURE() << "no error for " << set;
-    } catch (const ScenarioError& e) {
-      EXPECT_NE(std::string(e.what()).find(fragment), std::string::npos) << e.what();
-    }
-  };
-  joint_error("irregularity.joints.lateral_step=[0.001]", "1 value(s) for the bridge's 2 joint(s)");
-  joint_error("irregularity.joints.length=-0.1", "irregularity.joints.length");
-  joint_error("irregularity.joints.length=20.0", "shorter than the shortest span");
-  joint_error("irregularity.joints.vertical_step=0.5", "beyond ±0.05 m");
+  override_error("irregularity.joints.lateral_step=[0.001]", "1 value(s) for the bridge's 2 joint(s)");
+  override_error("irregularity.joints.length=-0.1", "irregularity.joints.length");
+  override_error("irregularity.joints.length=20.0", "shorter than the shortest span");
+  override_error("irregularity.joints.vertical_step=0.5", "beyond ±0.05 m");
   const Scenario seats = load_scenario(
       jiaoxin, {parse_override("output.car_points=[{name = \"seat\", car = 4, x = 3.0, y = -1.0, z = 1.6}]")});
   ASSERT_EQ(seats.output.car_points.size(), 1u);

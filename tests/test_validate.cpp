@@ -13,6 +13,7 @@
 
 #include "app/measured.hpp"
 #include "app/validate.hpp"
+#include "tests/support/cli.hpp"
 #include "tests/support/run_scenario.hpp"
 
 namespace monovbi {
@@ -206,23 +207,9 @@ TEST(Validate, BandAboveNyquistOrEmptyWindowIsBadInput) {
   EXPECT_DOUBLE_EQ(process(r, p, "x"), 1.0);
 }
 
-struct Outcome {
-  int exit_code;
-  std::string out, err;
-};
+using Outcome = testing::CliOutcome;
 
-Outcome monovbi(const std::string& arguments) {
-  const fs::path dir = temp_dir();
-  const std::string command =
-      fmt::format("{} {} >{} 2>{}", MONOVBI_BINARY, arguments, (dir / "stdout").string(), (dir / "stderr").string());
-  const int status = std::system(command.c_str());
-  auto slurp = [](const fs::path& p) {
-    std::stringstream s;
-    s << std::ifstream(p).rdbuf();
-    return s.str();
-  };
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(dir / "stdout"), slurp(dir / "stderr")};
-}
+Outcome monovbi(const std::string& arguments) { return testing::run_cli(arguments, temp_dir()); }
 
 fs::path write_history(const std::string& name, const MeasuredHistory& h) {
   std::string text =
