@@ -84,6 +84,24 @@ nlohmann::ordered_json make_summary(const Simulation& simulation, const RunResul
       group[forces->columns()[k]] = {{"min", lowest}, {"max", highest}, {"self_weight", forces->self_weight()[k]}};
     }
   }
+  if (simulation.scenario().vehicle.motion_given) {
+    // The train's motion, and what a speed change puts on the bearings (docs/output.md).
+    const MotionLaw& motion = simulation.system().vehicle().motion;
+    const double end = simulation.duration();
+    nlohmann::ordered_json& group = summary["motion"] = nlohmann::ordered_json::object();
+    group["law"] = motion.description();
+    group["start_station_m"] = motion.start_station();
+    group["end_station_m"] = motion.station(end);
+    group["end_speed_m_per_s"] = motion.speed(end);
+    group["max_abs_acceleration_m_per_s2"] = motion.max_abs_acceleration();
+    if (motion.max_speed() > 0.0 && motion.knots().back().v == 0.0 && motion.knots().back().t <= end)
+      group["stop_time_s"] = motion.knots().back().t;
+    if (const BridgeForces* forces = simulation.bridge_forces()) {
+      nlohmann::ordered_json& peaks = group["peak_longitudinal_reaction_N"] = nlohmann::ordered_json::object();
+      for (const std::string& column : forces->columns())
+        if (column.ends_with(".fx")) peaks[column] = h.max_abs(column);
+    }
+  }
   {
     std::vector<std::string> bodies;
     for (const VehicleBody& body : simulation.system().vehicle().bodies) bodies.push_back(body.name);

@@ -4,6 +4,7 @@
 #include "app/scenario_table.hpp"
 
 #include "app/simulation.hpp"
+#include "model/csv.hpp"
 #include "model/irregularity.hpp"
 #include "model/monorail.hpp"
 
@@ -375,7 +376,80 @@ void read_span_window(KeyReader& keys, SpanWindow& window) {
   }
 }
 
-void read_vehicle(KeyReader& keys, VehicleSpec& vehicle) {
+/// A speed in m/s from KEY (m/s) or KEY_kmh (km/h), not both; the key read, or "" if neither.
+std::optional<double> speed_pair(KeyReader& keys, const std::string& key, std::string& read) {
+  const auto in_ms = keys.optional_number(key, "m/s");
+  const auto in_kmh = keys.optional_number(key + "_kmh", "km/h");
+  if (in_ms && in_kmh) keys.fail(key + "_kmh", fmt::format("give either {} (m/s) or {}_kmh, not both", key, key));
+  if (!in_ms && !in_kmh) return std::nullopt;
+  read = in_ms ? key : key + "_kmh";
+  const double value = in_ms ? *in_ms : *in_kmh / 3.6;
+  checked(keys, read, value, non_negative, "must not be negative");
+  return value;
+}
+
+/// [vehicle.motion] (docs/scenario.md): the law, and the key that sets its top speed.
+std::string read_motion(KeyReader& keys, VehicleSpec& vehicle, const std::filesystem::path& file) {
+  const auto kind = keys.optional_string("vehicle.motion.kind");
+  if (!kind) keys.fail("vehicle.motion.kind", "missing (required: \"constant\", \"uniform\" or \"table\")");
+  if (*kind != "constant" && *kind != "uniform" && *kind != "table")
+    keys.fail("vehicle.motion.kind", "unknown kind (expected \"constant\", \"uniform\" or \"table\")");
+  const double start = keys.number_or("vehicle.motion.start_station", 0.0, "m");
+  std::string speed_key, target_key;
+  const auto speed = speed_pair(keys, "vehicle.motion.speed", speed_key);
+  const auto target = speed_pair(keys, "vehicle.motion.target_speed", target_key);
+  const auto acceleration = keys.optional_number("vehicle.motion.acceleration", "m/s²");
+  const auto table = keys.optional_string("vehicle.motion.table");
+  const auto only_for = [&](bool present, const std::string& key, const char* kinds) {
+    if (present) keys.fail(key, fmt::format("only with vehicle.motion.kind = {} (here \"{}\")", kinds, *kind));
+  };
+  vehicle.motion_given = true;
+  if (*kind == "table") {
+    only_for(speed.has_value(), speed_key, "\"constant\" or \"uniform\"");
+    only_for(acceleration.has_value(), "vehicle.motion.acceleration", "\"uniform\"");
+    only_for(target.has_value(), target_key, "\"uniform\"");
+    if (!table) keys.fail("vehicle.motion.table", "missing (required with kind = \"table\": a CSV of t_s,speed_m_per_s)");
+    const std::filesystem::path path = file.parent_path() / *table;
+    std::vector<double> times, speeds;
+    try {
+      check_file_size(path, "speed table");
+      check_csv_header_typos(path, {"t_s", "speed_m_per_s"});
+      for (const csv::NumberRow& row : csv::read_numbers(path, {"t_s", "speed_m_per_s"})) {
+        times.push_back(row.values[0]);
+        speeds.push_back(row.values[1]);
+      }
+      vehicle.motion = MotionLaw::table(times, speeds, start);
+    } catch (const std::exception& e) {
+      keys.fail("vehicle.motion.table", fmt::format("{}: {}", path.string(), e.what()));
+    }
+    vehicle.speed = speeds.front();
+    vehicle.motion_key = "vehicle.motion.table";
+    return "vehicle.motion.table";
+  }
+  only_for(table.has_value(), "vehicle.motion.table", "\"table\"");
+  if (!speed) keys.fail("vehicle.motion.speed", "missing (required: vehicle.motion.speed in m/s or vehicle.motion.speed_kmh)");
+  vehicle.speed = *speed;
+  if (*kind == "constant") {
+    only_for(acceleration.has_value(), "vehicle.motion.acceleration", "\"uniform\"");
+    only_for(target.has_value(), target_key, "\"uniform\"");
+    vehicle.motion = MotionLaw::constant(*speed, start);
+    return speed_key;
+  }
+  if (!acceleration) keys.fail("vehicle.motion.acceleration", "missing (required with kind = \"uniform\", m/s², negative to brake)");
+  if (*acceleration == 0.0) keys.fail("vehicle.motion.acceleration", "must not be zero (use kind = \"constant\")");
+  if (!target && *acceleration > 0.0)
+    keys.fail("vehicle.motion.target_speed", "missing (required when accelerating: the speed to reach, m/s or _kmh)");
+  const double to = target.value_or(0.0);  // braking: to a stop by default
+  if ((to - *speed) * *acceleration <= 0.0)
+    keys.fail(target ? target_key : "vehicle.motion.acceleration",
+              fmt::format("a target of {:g} m/s from {:g} m/s needs an acceleration of the other sign ({:g} m/s² given)",
+                          to, *speed, *acceleration));
+  vehicle.motion = MotionLaw::uniform(*speed, *acceleration, to, start);
+  vehicle.motion_key = "vehicle.motion.acceleration";
+  return std::max(*speed, to) == *speed ? speed_key : target_key;
+}
+
+void read_vehicle(KeyReader& keys, VehicleSpec& vehicle, const std::filesystem::path& file) {
   const auto type = keys.optional_string("vehicle.type");
   if (!type) keys.fail("vehicle.type", "missing (required: \"monorail\", \"sprung_mass\" or \"moving_force\")");
   if (*type == "sprung_mass") vehicle.type = VehicleType::sprung_mass;
@@ -385,14 +459,25 @@ void read_vehicle(KeyReader& keys, VehicleSpec& vehicle) {
 
   const auto speed = keys.optional_number("vehicle.speed", "m/s");
   const auto speed_kmh = keys.optional_number("vehicle.speed_kmh", "km/h");
-  if (speed && speed_kmh) keys.fail("vehicle.speed_kmh", "give either vehicle.speed (m/s) or vehicle.speed_kmh, not both");
-  if (!speed && !speed_kmh) keys.fail("vehicle.speed", "missing (required: vehicle.speed in m/s or vehicle.speed_kmh)");
-  const std::string speed_key = speed ? "vehicle.speed" : "vehicle.speed_kmh";
-  vehicle.speed = speed ? *speed : *speed_kmh / 3.6;
-  checked(keys, speed_key, vehicle.speed, positive, "must be positive");
+  std::string speed_key;
+  if (const toml::node* motion = keys.find("vehicle.motion")) {
+    if (speed || speed_kmh)
+      keys.fail(speed ? "vehicle.speed" : "vehicle.speed_kmh",
+                "give either a constant speed (vehicle.speed or vehicle.speed_kmh) or [vehicle.motion], not both");
+    if (!motion->is_table()) keys.fail("vehicle.motion", "expected a table ([vehicle.motion])");
+    speed_key = read_motion(keys, vehicle, file);
+  } else {
+    if (speed && speed_kmh) keys.fail("vehicle.speed_kmh", "give either vehicle.speed (m/s) or vehicle.speed_kmh, not both");
+    if (!speed && !speed_kmh)
+      keys.fail("vehicle.speed", "missing (required: vehicle.speed in m/s, vehicle.speed_kmh, or a [vehicle.motion] table)");
+    speed_key = speed ? "vehicle.speed" : "vehicle.speed_kmh";
+    vehicle.speed = speed ? *speed : *speed_kmh / 3.6;
+    checked(keys, speed_key, vehicle.speed, positive, "must be positive");
+    vehicle.motion = MotionLaw::constant(vehicle.speed);
+  }
 
   if (vehicle.type == VehicleType::monorail) {
-    if (vehicle.speed > kMonorailSpeedLimit)
+    if (vehicle.motion.max_speed() > kMonorailSpeedLimit)
       keys.fail(speed_key, "above the monorail model's limit of 100 km/h (27.8 m/s)");
     vehicle.preset = keys.optional_string("vehicle.preset").value_or(vehicle.preset);
     if (vehicle.preset != "chongqing-jiaoxin")
@@ -837,6 +922,32 @@ void check_car_points(KeyReader& keys, const Scenario& scenario) {
 }
 
 /// The limits of scenario.hpp: bridge unknowns, history rows, irregularity work and memory.
+/// Refuses a motion the model cannot run: a start off the track, a speed change beyond the
+/// running tyres' adhesion, a train that never leaves the bridge with no output.duration.
+void check_motion(KeyReader& keys, const Scenario& scenario, const VehicleModel& vehicle, double bridge_length) {
+  const VehicleSpec& spec = scenario.vehicle;
+  const MotionLaw& motion = spec.motion;
+  if (!spec.motion_given) return;
+  const double start = motion.start_station(), train = vehicle.length();
+  if (start < -train || start > bridge_length)
+    keys.fail("vehicle.motion.start_station",
+              fmt::format("the head at {:g} m is off the track: it must be on the bridge (0 … {:g} m) or on the "
+                          "approach within the train's length ({:g} m) before it", start, bridge_length, train));
+  if (spec.type == VehicleType::monorail) {
+    double mu = INFINITY;
+    for (const MonorailCarParameters& car : monorail_cars(spec)) mu = std::min(mu, car.adhesion_coefficient);
+    const double limit = mu * kGravity;
+    if (motion.max_abs_acceleration() > limit)
+      keys.fail(spec.motion_key,
+                fmt::format("|a| = {:g} m/s² is beyond the running tyres' adhesion μ·g = {:g} × {:g} = {:.3g} m/s² "
+                            "(vehicle.parameters.adhesion_coefficient)", motion.max_abs_acceleration(), mu, kGravity,
+                            limit));
+  }
+  if (!scenario.output.duration && !motion.time_at(bridge_length + train))
+    keys.fail("vehicle.motion", fmt::format("the train stops at {:.6g} m, before its tail leaves the bridge: give "
+                                            "output.duration (s)", motion.station(motion.knots().back().t)));
+}
+
 void check_limits(KeyReader& keys, const Scenario& scenario, bool allow_large_output) {
   const BridgeSpec& bridge = scenario.bridge;
   const double spans = static_cast<double>(bridge.spans.size());
@@ -860,7 +971,9 @@ void check_limits(KeyReader& keys, const Scenario& scenario, bool allow_large_ou
   check_car_points(keys, scenario);
   double length = 0.0;
   for (double L : bridge.spans) length += L;
-  const double crossing = (length + vehicle.length()) / vehicle.speed;
+  const MotionLaw& motion = scenario.vehicle.motion;
+  check_motion(keys, scenario, vehicle, length);
+  const double crossing = default_duration(motion, vehicle.length(), length);
   const double duration = scenario.output.duration.value_or(crossing);
   const double rows = std::floor(duration * scenario.output.rate) + 1;
   double columns = 1 + 4 * spans;
@@ -881,7 +994,8 @@ void check_limits(KeyReader& keys, const Scenario& scenario, bool allow_large_ou
       if (*name != "none") profiles += 1;
     if (irregularity.stabilising && *irregularity.stabilising != "none") profiles += 1;
     // The stations the contacts travel over (Simulation), on a grid of 8 intervals per λ_min.
-    const double stations_length = vehicle.length() + 20.0 + vehicle.speed * std::max(crossing, duration);
+    const double stations_length =
+        vehicle.length() + 20.0 + motion.station(std::max(crossing, duration)) - motion.start_station();
     const double stations = std::ceil(stations_length * 8 / irregularity.wavelength_min) + 1;
     const double terms = profiles * stations * irregularity.components;
     const double bytes = profiles * stations * 72;  // 6 coefficients per interval, 3 values per node
@@ -955,7 +1069,7 @@ Scenario load_scenario(toml::table root, const std::filesystem::path& file, cons
   });
   stage("alignment", [&] { read_alignment(keys, scenario.bridge); });
   stage("vehicle", [&] {
-    read_vehicle(keys, scenario.vehicle);
+    read_vehicle(keys, scenario.vehicle, file);
     if (scenario.vehicle.type == VehicleType::monorail) {
       // Tyre heights must lie on the girder's side faces.
       MonorailCarParameters car;

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "model/bridge.hpp"
+#include "model/motion_law.hpp"
 #include "model/reduced_bridge.hpp"
 #include "solvers/integrator.hpp"
 
@@ -44,7 +45,11 @@ struct VehicleSpec {
   double passenger_mass = 50.0;     ///< kg per person
   std::vector<std::pair<std::string, double>> parameters;  ///< [vehicle.parameters] overrides, all cars
   bool unilateral_tyres = false;    ///< tyres cannot pull: they lift off (docs/theory.md §4.4)
-  double speed = 0.0;      ///< m/s
+  double speed = 0.0;      ///< m/s, at t = 0
+  /// How the train moves: vehicle.speed's constant speed, or [vehicle.motion]'s law.
+  MotionLaw motion = MotionLaw::constant(0.0);
+  bool motion_given = false;  ///< [vehicle.motion] is in the scenario
+  std::string motion_key;     ///< the key that sets its speed change (acceleration or table)
   double mass = 0.0;       ///< kg (sprung_mass)
   double stiffness = 0.0;  ///< N/m (sprung_mass)
   double damping = 0.0;    ///< N·s/m (sprung_mass)

@@ -39,16 +39,24 @@ std::vector<MonorailCarParameters> monorail_cars(const VehicleSpec& spec) {
 }
 
 VehicleModel make_vehicle(const VehicleSpec& spec, const BridgeSpec& bridge) {
-  switch (spec.type) {
-    case VehicleType::monorail: {
-      VehicleModel train = make_monorail_train(monorail_cars(spec), spec.speed, bridge.outline.depth / 2);
-      for (ContactPoint& contact : train.contacts) contact.unilateral = spec.unilateral_tyres;
-      return train;
+  VehicleModel vehicle = [&] {
+    switch (spec.type) {
+      case VehicleType::monorail: {
+        VehicleModel train = make_monorail_train(monorail_cars(spec), spec.speed, bridge.outline.depth / 2);
+        for (ContactPoint& contact : train.contacts) contact.unilateral = spec.unilateral_tyres;
+        return train;
+      }
+      case VehicleType::moving_force: return make_moving_force(spec.force, spec.speed);
+      case VehicleType::sprung_mass: return make_sprung_mass(spec.mass, spec.stiffness, spec.damping, spec.speed);
     }
-    case VehicleType::moving_force: return make_moving_force(spec.force, spec.speed);
-    case VehicleType::sprung_mass: return make_sprung_mass(spec.mass, spec.stiffness, spec.damping, spec.speed);
-  }
-  throw std::logic_error("unknown vehicle type");
+    throw std::logic_error("unknown vehicle type");
+  }();
+  vehicle.motion = spec.motion;
+  return vehicle;
+}
+
+double default_duration(const MotionLaw& motion, double train_length, double bridge_length) {
+  return motion.time_at(bridge_length + train_length).value_or(INFINITY);
 }
 
 namespace {
@@ -129,10 +137,10 @@ double total_length(const BridgeSpec& spec) {
 
 /// Spans 1 … this count are reached: every span, or (SpanWindow "reached") those up to the
 /// last one the train's head reaches by the end of the run or an output point is on.
-int reached_spans(const Scenario& scenario, double speed, double duration) {
+int reached_spans(const Scenario& scenario, const MotionLaw& motion, double duration) {
   const auto& spans = scenario.bridge.spans;
   if (scenario.spans_modelled.all) return static_cast<int>(spans.size());
-  const double head = speed * duration;  // m, the head's station at the end (0 at the bridge start at t = 0)
+  const double head = motion.station(duration);  // m, the head's station at the end (from the bridge start)
   int reached = 0;
   for (double start = 0.0; reached < static_cast<int>(spans.size()) && start <= head; ++reached) start += spans[reached];
   for (const ObservationPoint& point : scenario.output.points) reached = std::max(reached, point.span);
@@ -181,8 +189,9 @@ Simulation::Simulation(const Scenario& scenario) : scenario_(scenario) {
   // The run's end (duration()) and the stations the contacts travel over, from the train's
   // tail at t = 0 to the head at the end, are those of the whole bridge, whatever spans the
   // model holds: a shorter model changes nothing else (the irregularity profile included).
-  const double end = scenario.output.duration.value_or((full_length + length) / vehicle.speed);
-  const int reached = reached_spans(scenario, vehicle.speed, end);
+  const MotionLaw& motion = vehicle.motion;
+  const double end = scenario.output.duration.value_or(default_duration(motion, length, full_length));
+  const int reached = reached_spans(scenario, motion, end);
   bridge_ = std::make_shared<const Bridge>(modelled_bridge(scenario, reached));
   // A cut bridge's buffer spans carry the cut's error, so they get no columns; a bridge
   // modelled whole reports every span, reached or not.
@@ -197,8 +206,9 @@ Simulation::Simulation(const Scenario& scenario) : scenario_(scenario) {
     }
   }
   const double margin = 10.0;  // m, beyond the last contact
-  const double travelled = std::max((full_length + length) / vehicle.speed, end);
-  irregularity_ = make_irregularity(scenario, -length - margin, vehicle.speed * travelled + margin);
+  const double travelled = std::max(default_duration(motion, length, full_length), end);
+  const double last_station = std::isfinite(travelled) ? motion.station(travelled) : motion.station(end);
+  irregularity_ = make_irregularity(scenario, motion.start_station() - length - margin, last_station + margin);
   if (const auto& joints = scenario.irregularity.joints) {
     JointSpec spec{{0.0}, joints->vertical_step, joints->lateral_step, joints->kink, joints->length};
     for (double L : scenario.bridge.spans) spec.span_starts.push_back(spec.span_starts.back() + L);
@@ -335,7 +345,7 @@ std::vector<double> Simulation::read_probes(const Vector& u, const Vector& v, co
 
 double Simulation::duration() const {
   if (scenario_.output.duration) return *scenario_.output.duration;
-  return (total_length(scenario_.bridge) + system_->vehicle().length()) / system_->vehicle().speed;
+  return default_duration(system_->vehicle().motion, system_->vehicle().length(), total_length(scenario_.bridge));
 }
 
 std::vector<double> Simulation::output_times() const {
@@ -389,11 +399,6 @@ class StaticSolver {
   Index pattern_size_ = -1;
 };
 
-/// The crawl: the same train at a speed so low that every speed term — the centrifugal and
-/// frame loads (v²), the dampers' convective part (v·L'), the rolling tyres' creep — is
-/// gone, while the stations are those of the run: t·v = t_crawl·kCrawlSpeed.
-constexpr double kCrawlSpeed = 1e-6;  // m/s
-
 }  // namespace
 
 Vector Simulation::initial_state() const {
@@ -408,6 +413,7 @@ Vector Simulation::static_state(double t) const { return StaticSolver(*system_).
 std::vector<std::string> Simulation::history_columns() const {
   std::vector<std::string> columns{"t"};
   for (const Probe& probe : probes_) columns.push_back(probe.column);
+  if (scenario_.vehicle.motion_given) columns.insert(columns.end(), {"train.s", "train.v", "train.a"});
   for (const ForceSum& sum : force_sums_) columns.push_back(sum.column);
   if (bridge_forces_) columns.insert(columns.end(), bridge_forces_->columns().begin(), bridge_forces_->columns().end());
   return columns;
@@ -426,7 +432,9 @@ void Simulation::add_force_sums() {
   };
   const std::vector<std::string> names = system_->interaction_force_names();
   const auto& rolling_tyres = system_->vehicle().rolling_tyres;
+  const std::size_t lateral_end = contacts.size() + rolling_tyres.size();
   for (std::size_t k = 0; k < names.size(); ++k) {
+    if (k >= lateral_end) continue;  // the longitudinal forces: summed per car below
     // Forces k ≥ contacts.size() are the rolling tyres', on their radial contact's bogie.
     const std::size_t radial = k < contacts.size() ? k : rolling_tyres[k - contacts.size()].contact;
     const std::string bogie = contacts[radial].bogie.name();
@@ -440,6 +448,12 @@ void Simulation::add_force_sums() {
     if (kind == ContactSurface::Kind::guide_face) add(bogie + ".guide_fy", k, sign);
     add(bogie + ".lateral_fy", k, sign);
   }
+  // Per car, the surface's longitudinal forces on its running tyres along +x, N (m·a: the
+  // car's braking or traction force), in the order of the cars.
+  if (!system_->changes_speed()) return;
+  std::size_t k = lateral_end;
+  for (std::size_t c = 0; c < contacts.size(); ++c)
+    if (contacts[c].longitudinal_mass != 0.0) add(fmt::format("car{}.running_fx", contacts[c].bogie.car), k++, 1.0);
 }
 
 void Simulation::record(const CoupledSystem& system, double t, const Vector& u, const Vector& v, const Vector& a,
@@ -447,14 +461,13 @@ void Simulation::record(const CoupledSystem& system, double t, const Vector& u, 
   std::vector<double> row{t};
   row.reserve(result.history.columns.size());
   for (const Probe& probe : probes_) row.push_back(probe.read(u, v, a));
+  if (scenario_.vehicle.motion_given) {
+    const MotionLaw& motion = system.vehicle().motion;
+    row.insert(row.end(), {motion.station(t), motion.speed(t), motion.acceleration(t)});
+  }
   if (!force_sums_.empty()) {
     Vector forces;
     system.interaction_forces(t, u, v, forces);
-    // The crawl's system has no rolling tyres: their forces are zero.
-    forces.conservativeResize(static_cast<Index>(result.tyres.columns.size() - 1));
-    for (Index k = static_cast<Index>(system.vehicle().contacts.size() + system.vehicle().rolling_tyres.size());
-         k < forces.size(); ++k)
-      forces[k] = 0.0;
     std::vector<double> tyres{t};
     tyres.insert(tyres.end(), forces.data(), forces.data() + forces.size());
     result.tyres.rows.push_back(std::move(tyres));
@@ -494,20 +507,18 @@ RunResult Simulation::run(const IntegratorOptions& solver, const Observer& also)
 RunResult Simulation::crawl(const Observer& also) const {
   RunResult result = start_result("quasi-static");
   const auto start = std::chrono::steady_clock::now();
+  // The same train standing at each time where the run's is: every speed term — the
+  // centrifugal and frame loads (v², a), the dampers' convective part (v·L'), the rolling
+  // tyres' slip (faded out at rest) — is zero, the stations are the run's.
   VehicleModel vehicle = system_->vehicle();
-  const double speed = vehicle.speed;
-  vehicle.speed = kCrawlSpeed;
-  vehicle.rolling_tyres.clear();
+  vehicle.motion = vehicle.motion.frozen();
   CoupledSystem crawling(bridge_, std::move(vehicle), scenario_.rigid_bridge, irregularity_, reduced_);
   const Vector zero = Vector::Zero(crawling.size());
   StaticSolver statics(crawling);
   for (double t : output_times()) {
-    const double t_crawl = t * speed / kCrawlSpeed;
-    const Vector u = statics.solve(t_crawl);
-    // At rest: the probes' velocities and accelerations are zero; the rows keep the run's t.
-    record(crawling, t_crawl, u, zero, zero, result);
-    result.history.rows.back().front() = t;
-    if (!result.tyres.rows.empty()) result.tyres.rows.back().front() = t;
+    const Vector u = statics.solve(t);
+    // At rest: the probes' velocities and accelerations are zero.
+    record(crawling, t, u, zero, zero, result);
     if (also) also(t, u, zero, zero);
     ++result.counters.steps, ++result.counters.factorizations;
   }

@@ -119,6 +119,9 @@ class Simulation {
 };
 
 VehicleModel make_vehicle(const VehicleSpec& spec, const BridgeSpec& bridge);
+/// s, a run's default end: when the tail of a train `train_length` long leaves a bridge
+/// `bridge_length` long (its head then at bridge_length + train_length); +inf if it never does.
+double default_duration(const MotionLaw& motion, double train_length, double bridge_length);
 /// The monorail train's cars: the preset (head, middle…, head) with [vehicle.parameters].
 std::vector<MonorailCarParameters> monorail_cars(const VehicleSpec& spec);
 

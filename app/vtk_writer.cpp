@@ -53,7 +53,6 @@ AlignmentPoint point_at(const Alignment& alignment, double s) {
 VtkSeries::VtkSeries(const Simulation& simulation, VtkOptions options)
     : simulation_(simulation), options_(std::move(options)) {
   if (options_.every < 1) throw std::invalid_argument("VtkSeries: every must be at least 1");
-  speed_ = simulation_.system().vehicle().speed;
   add_girder();
   add_piers();
   add_cars();
@@ -172,7 +171,7 @@ void VtkSeries::write_frame(const Frame& frame, const std::filesystem::path& fil
   const Alignment& alignment = simulation_.system().bridge().alignment();
   for (std::size_t k = 0; k < cars_.size(); ++k) {
     const CarBody& car = cars_[k];
-    const AlignmentPoint p = point_at(alignment, speed_ * frame.t - car.offset);
+    const AlignmentPoint p = point_at(alignment, simulation_.system().vehicle().motion.station(frame.t) - car.offset);
     const auto [uy, uz] = frame.cars[k];
     const Eigen::Vector3d displacement = uy * p.lateral() + uz * p.normal();
     const Eigen::Vector3d centre = p.position + car.height * p.normal() + options_.scale * displacement;

@@ -61,7 +61,6 @@ class VtkSeries {
   std::vector<std::vector<std::size_t>> lines_;  // polylines over points_
   std::vector<int> line_part_;                   // 0 girder, 1 pier or cap beam
   std::vector<CarBody> cars_;
-  double speed_ = 0.0;
   std::size_t next_row_ = 0;
   std::vector<Frame> frames_;
 };

@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <cassert>
 #include <cmath>
+#include <optional>
 #include <stdexcept>
+#include <tuple>
 #include <utility>
 
 namespace monovbi {
@@ -69,15 +71,17 @@ CoupledSystem::CoupledSystem(std::shared_ptr<const Bridge> bridge, VehicleModel 
         c_triplets.emplace_back(i, j, contact.damping * wi * wj);
       }
   // The rolling tyres' slip seen from the vehicle alone: R_veh ∂α/∂(u, v)_veh (the bridge
-  // rows drop out when the bridge is held still).
-  if (rolling())
+  // rows drop out when the bridge is held still), at the law's top speed: a constant
+  // approximation, as the structural blocks are.
+  const auto [gain, slip_speed] = slip_fade(vehicle_.motion.max_speed());
+  if (vehicle_.motion.max_speed() > 0.0)
     for (const RollingTyre& tyre : vehicle_.rolling_tyres) {
       std::vector<std::pair<Index, double>> reaction;  // coefficient of α in the residual
       for (auto [i, w] : tyre.lateral_weights) reaction.push_back({i, tyre.cornering_stiffness * w});
       reaction.push_back({tyre.heading, -tyre.aligning_stiffness});
       for (auto [i, Ri] : reaction) {
-        for (auto [j, wj] : tyre.lateral_weights) c_triplets.emplace_back(i, j, Ri * wj / vehicle_.speed);
-        k_triplets.emplace_back(i, tyre.heading, -Ri);
+        for (auto [j, wj] : tyre.lateral_weights) c_triplets.emplace_back(i, j, Ri * wj / slip_speed * gain);
+        k_triplets.emplace_back(i, tyre.heading, -Ri * gain);
       }
     }
   vehicle_contact_stiffness_.resize(nv, nv);
@@ -102,6 +106,14 @@ CoupledSystem::CoupledSystem(std::shared_ptr<const Bridge> bridge, VehicleModel 
     if (surface.kind != Kind::running) throw std::invalid_argument(tyre.name + ": a rolling tyre must run on the running surface");
     rolling_patches_.push_back({surface.across, bridge_->running_surface().offset_z, 1.0, 0.0});
   }
+  const auto& knots = vehicle_.motion.knots();
+  changes_speed_ = std::any_of(knots.begin(), knots.end(), [](const MotionLaw::Knot& k) { return k.a != 0.0; });
+  for (std::size_t k = 0; k < vehicle_.contacts.size(); ++k) {
+    if (vehicle_.contacts[k].longitudinal_mass == 0.0) continue;
+    const SectionPoint& p = section_points_[k];  // the axis itself for an axis contact
+    longitudinal_contacts_.push_back(k);
+    longitudinal_points_.push_back({p.offset_y, p.offset_z, 0.0, 0.0, 1.0});
+  }
   coupled_index_.assign(static_cast<std::size_t>(nv), -1);
   const auto couple = [this](Index i) {
     if (coupled_index_[static_cast<std::size_t>(i)] >= 0) return;
@@ -120,6 +132,9 @@ CoupledSystem::CoupledSystem(std::shared_ptr<const Bridge> bridge, VehicleModel 
 
 void CoupledSystem::surface_row(double s, const SectionPoint& point, SurfaceRow& row) const {
   if (!reduced_) return row.assign(bridge_->interpolate(s, point));
+  // The coordinates' fields hold the section's plane only; a reading along the axis is
+  // projected from the finite-element row.
+  if (point.direction_x != 0.0) return void(row = reduced_->project(bridge_->interpolate(s, point)));
   // Tyres on one axle or one bogie side share stations: the fields are evaluated once per
   // station and time (kinematics() starts each time with none).
   Kinematics& now = kinematics_;
@@ -156,6 +171,9 @@ const CoupledSystem::Kinematics& CoupledSystem::kinematics(double t) const {
   now.t = std::numeric_limits<double>::quiet_NaN();  // invalid until complete
   now.fields_used = 0;
   const std::size_t contacts = vehicle_.contacts.size(), tyres = vehicle_.rolling_tyres.size();
+  now.speed = vehicle_.motion.speed(t);
+  now.acceleration = vehicle_.motion.acceleration(t);
+  std::tie(now.slip_gain, now.slip_speed) = slip_fade(now.speed);
   now.rows.resize(contacts);
   now.offsets.resize(contacts);
   for (std::size_t k = 0; k < contacts; ++k) {
@@ -173,7 +191,13 @@ const CoupledSystem::Kinematics& CoupledSystem::kinematics(double t) const {
   }
   now.bodies.clear();
   for (const CurvingBody& body : vehicle_.curving_bodies)
-    now.bodies.push_back(track_geometry(vehicle_.speed * t - body.offset));
+    now.bodies.push_back(track_geometry(vehicle_.motion.station(t) - body.offset));
+  now.longitudinal.resize(changes_speed_ ? longitudinal_contacts_.size() : 0);
+  for (std::size_t m = 0; m < now.longitudinal.size(); ++m) {
+    const std::size_t k = longitudinal_contacts_[m];
+    if (rigid_bridge_) now.longitudinal[m].clear();
+    else surface_row(station(k, t), longitudinal_points_[m], now.longitudinal[m]);
+  }
   now.t = t;
   return now;
 }
@@ -183,7 +207,13 @@ double CoupledSystem::slip_angle(std::size_t j, const Kinematics& now, const Vec
   const Index v0 = vehicle_begin();
   double patch_rate = -now.rolling[j].patch.apply(v);  // relative to the surface's material, not its shape
   for (auto [i, w] : tyre.lateral_weights) patch_rate += w * v[v0 + i];
-  return patch_rate / vehicle_.speed - u[v0 + tyre.heading] - now.frame_turn[j];
+  return now.slip_gain * (patch_rate / now.slip_speed - u[v0 + tyre.heading] - now.frame_turn[j]);
+}
+
+std::pair<double, double> CoupledSystem::slip_fade(double v) {
+  // Written so that above the fade speed the slip is α = ẏ_rel/v − ψ − κ·lever to the bit.
+  if (v >= kSlipFadeSpeed) return {1.0, v};
+  return {v / kSlipFadeSpeed, kSlipFadeSpeed};
 }
 
 template <class Visit>
@@ -201,11 +231,13 @@ void CoupledSystem::for_each_slip_reaction(std::size_t j, const RollingRows& row
 }
 
 template <class Visit>
-void CoupledSystem::for_each_slip_rate(std::size_t j, const RollingRows& rows, Visit&& visit) const {
+void CoupledSystem::for_each_slip_rate(std::size_t j, const Kinematics& now, Visit&& visit) const {
   const RollingTyre& tyre = vehicle_.rolling_tyres[j];
+  const RollingRows& rows = now.rolling[j];
   const Index v0 = vehicle_begin();
-  for (auto [i, w] : tyre.lateral_weights) visit(v0 + i, w / vehicle_.speed);
-  for (std::size_t m = 0; m < rows.patch.size(); ++m) visit(rows.patch.unknown[m], -rows.patch.value[m] / vehicle_.speed);
+  const double gain = now.slip_gain, speed = now.slip_speed;
+  for (auto [i, w] : tyre.lateral_weights) visit(v0 + i, w / speed * gain);
+  for (std::size_t m = 0; m < rows.patch.size(); ++m) visit(rows.patch.unknown[m], -rows.patch.value[m] / speed * gain);
 }
 
 TrackGeometry CoupledSystem::track_geometry(double s) const {
@@ -248,23 +280,28 @@ std::pair<double, double> CoupledSystem::geometric_offset(std::size_t k, double 
       }
     }
   }
-  return {offset, vehicle_.speed * rate};
+  return {offset, vehicle_.motion.speed(t) * rate};
 }
 
 void CoupledSystem::add_curve_loads(double t, Vector& f, Index first, double scale) const {
-  const double v2 = vehicle_.speed * vehicle_.speed;
   const Kinematics& now = kinematics(t);
+  const double v2 = now.speed * now.speed, dv = now.acceleration;
   for (std::size_t b = 0; b < vehicle_.curving_bodies.size(); ++b) {
     const CurvingBody& body = vehicle_.curving_bodies[b];
     const TrackGeometry& g = now.bodies[b];
     const double M = body.mass, c = std::cos(g.cant), s = std::sin(g.cant);
-    const double roll_acceleration = v2 * g.cant_curvature;  // θ̈₀ at constant speed
+    // θ̈₀ = d²θ₀(s(t))/dt² = v²θ₀'' + a·θ₀'; the frame's yaw acceleration d(vκ)/dt = v²κ' + a·κ.
+    const double roll_acceleration = v2 * g.cant_curvature + dv * g.cant_rate;
     const Index i = first + body.first_unknown;
     f[i + 0] += scale * (M * (v2 * g.curvature * c - kGravity * s) + M * body.height * roll_acceleration);
     f[i + 1] += scale * (M * kGravity * (1 - c) - M * v2 * g.curvature * s);
     f[i + 2] -= scale * body.roll_inertia * roll_acceleration;
-    f[i + 4] += scale * body.yaw_inertia * v2 * g.curvature_rate;  // the frame's yaw acceleration
+    f[i + 4] += scale * body.yaw_inertia * v2 * g.curvature_rate + scale * body.yaw_inertia * dv * g.curvature;
   }
+  // A speed change: the bodies' d'Alembert forces and the tyres' longitudinal forces, as
+  // moments (docs/theory.md §4.6).
+  if (now.acceleration != 0.0)
+    for (auto [i, coefficient] : vehicle_.tangential_loads) f[first + i] += scale * now.acceleration * coefficient;
 }
 
 double CoupledSystem::dynamic_force(std::size_t k, const Kinematics& now, const Vector& u, const Vector& v) const {
@@ -296,7 +333,7 @@ double CoupledSystem::spring_force(std::size_t k, const Kinematics& now, const V
   const SurfaceRow& row = now.rows[k];
   const auto [offset, offset_rate] = now.offsets[k];
   double g = row.apply(u) + offset;
-  double g_dot = row.apply(v) + vehicle_.speed * row.apply_slope(u) + offset_rate;  // convective term
+  double g_dot = row.apply(v) + now.speed * row.apply_slope(u) + offset_rate;  // convective term
   const Index v0 = vehicle_begin();
   for (auto [i, w] : contact.vehicle_weights) {
     g -= w * u[v0 + i];
@@ -340,6 +377,10 @@ void CoupledSystem::add_interaction_terms(double t, const Vector& u, const Vecto
     const double alpha = slip_angle(j, now, u, v);
     for_each_slip_reaction(j, now.rolling[j], [&](Index i, double R) { r[i] += R * alpha; });
   }
+  // The surface pushes each tyre with m·a along the track; the girder takes −m·a (r = … − f).
+  if (now.acceleration != 0.0)
+    for (std::size_t m = 0; m < now.longitudinal.size(); ++m)
+      now.longitudinal[m].scatter(vehicle_.contacts[longitudinal_contacts_[m]].longitudinal_mass * now.acceleration, r);
   add_curve_loads(t, r, v0, -1.0);  // r = … − f: in place, no allocation in the residual
 }
 
@@ -363,6 +404,11 @@ void CoupledSystem::girder_loads(double t, const Vector& u, const Vector& v, std
     loads.push_back({s, rolling_patches_[j], tyre.cornering_stiffness * alpha, 0.0});
     loads.push_back({s, SectionPoint{0.0, 0.0, 1.0, 0.0}, 0.0, -tyre.aligning_stiffness * alpha});
   }
+  if (now.acceleration != 0.0)
+    for (std::size_t m = 0; m < longitudinal_contacts_.size(); ++m) {
+      const std::size_t k = longitudinal_contacts_[m];
+      loads.push_back({station(k, t), longitudinal_points_[m], -vehicle_.contacts[k].longitudinal_mass * now.acceleration, 0.0});
+    }
 }
 
 void CoupledSystem::generate_coupling_terms(double t) const {
@@ -389,7 +435,7 @@ void CoupledSystem::generate_coupling_terms(double t) const {
       for (std::size_t b = 0; b < count; ++b) {
         const auto [j, Lj] = support[b];
         terms.push_back({i, j,
-                         Li.first * (contact.stiffness * Lj.first + contact.damping * vehicle_.speed * Lj.second),
+                         Li.first * (contact.stiffness * Lj.first + contact.damping * now.speed * Lj.second),
                          Li.first * contact.damping * Lj.first});
       }
     }
@@ -399,8 +445,8 @@ void CoupledSystem::generate_coupling_terms(double t) const {
     const RollingRows& rows = now.rolling[j];
     const Index heading = v0 + vehicle_.rolling_tyres[j].heading;
     for_each_slip_reaction(j, rows, [&](Index i, double R) {
-      for_each_slip_rate(j, rows, [&](Index k, double rate) { terms.push_back({i, k, 0.0, R * rate}); });
-      terms.push_back({i, heading, -R, 0.0});
+      for_each_slip_rate(j, now, [&](Index k, double rate) { terms.push_back({i, k, 0.0, R * rate}); });
+      terms.push_back({i, heading, -R * now.slip_gain, 0.0});
     });
   }
   }
@@ -437,7 +483,7 @@ void CoupledSystem::generate_reduced_coupling_terms(const Kinematics& now) const
     const double K = contact.stiffness, C = contact.damping;
     const Eigen::Map<const Vector> L(now.rows[k].value.data(), m), slope(now.rows[k].slope.data(), m);
     d.left.row(r) = L.transpose();
-    d.right_u.row(r) = (K * L + C * vehicle_.speed * slope).transpose();
+    d.right_u.row(r) = (K * L + C * now.speed * slope).transpose();
     d.right_v.row(r) = (C * L).transpose();
     for (auto [i, wi] : contact.vehicle_weights) {
       const int c = place(v0 + i);
@@ -459,16 +505,16 @@ void CoupledSystem::generate_reduced_coupling_terms(const Kinematics& now) const
       if (i < v0) d.left(r, i) += R;
       else reaction.push_back({i, R});
     });
-    for_each_slip_rate(j, rows, [&](Index i, double rho) {
+    for_each_slip_rate(j, now, [&](Index i, double rho) {
       if (i < v0) d.right_v(r, i) += rho;
       else rate.push_back({i, rho});
     });
-    d.to_vehicle_u.col(place(heading)) -= d.left.row(r).transpose();
+    d.to_vehicle_u.col(place(heading)) -= now.slip_gain * d.left.row(r).transpose();
     for (auto [i, rho] : rate) d.to_vehicle_v.col(place(i)) += rho * d.left.row(r).transpose();
     for (auto [i, R] : reaction) {
       d.from_vehicle_v.row(place(i)) += R * d.right_v.row(r);
       for (auto [k, rho] : rate) terms.push_back({i, k, 0.0, R * rho});
-      terms.push_back({i, heading, -R, 0.0});
+      terms.push_back({i, heading, -R * now.slip_gain, 0.0});
     }
     ++r;
   }
@@ -568,21 +614,21 @@ std::uint64_t CoupledSystem::pattern_epoch(double t) const {
 }
 
 std::vector<double> CoupledSystem::breakpoints(double t0, double t1) const {
-  std::vector<double> times;
-  if (vehicle_.speed <= 0.0) return times;
+  std::vector<double> times = vehicle_.motion.breakpoints(t0, t1);
+  if (vehicle_.motion.max_speed() <= 0.0) return times;
   std::vector<double> stations;  // span boundaries and where curvature or cant rates jump
   for (int i = 0; i <= bridge_->span_count(); ++i) stations.push_back(bridge_->span_start(i));
   if (!vehicle_.curving_bodies.empty())
     for (double s : bridge_->alignment().breakpoints()) stations.push_back(s);
   for (const ContactPoint& contact : vehicle_.contacts)
     for (double s : stations) {
-      const double t = (s + contact.offset) / vehicle_.speed;
-      if (t > t0 && t < t1) times.push_back(t);
+      const std::optional<double> t = vehicle_.motion.time_at(s + contact.offset);
+      if (t && *t > t0 && *t < t1) times.push_back(*t);
     }
   for (const CurvingBody& body : vehicle_.curving_bodies)
     for (double s : bridge_->alignment().breakpoints()) {
-      const double t = (s + body.offset) / vehicle_.speed;
-      if (t > t0 && t < t1) times.push_back(t);
+      const std::optional<double> t = vehicle_.motion.time_at(s + body.offset);
+      if (t && *t > t0 && *t < t1) times.push_back(*t);
     }
   std::sort(times.begin(), times.end());
   const double resolution = 1e-12 * std::max(1.0, std::abs(t1));
@@ -605,18 +651,25 @@ void CoupledSystem::subsystem_tangent(std::size_t s, TangentCoefficients c, Spar
 void CoupledSystem::interaction_forces(double t, const Vector& u, const Vector& v, Vector& F) const {
   const std::size_t contacts = vehicle_.contacts.size();
   const Kinematics& now = kinematics(t);
-  F.resize(static_cast<Index>(contacts + vehicle_.rolling_tyres.size()));
+  const std::size_t tyres = vehicle_.rolling_tyres.size();
+  F.resize(static_cast<Index>(contacts + tyres + (changes_speed_ ? longitudinal_contacts_.size() : 0)));
   for (std::size_t k = 0; k < contacts; ++k)
     F[static_cast<Index>(k)] = vehicle_.contacts[k].preload + dynamic_force(k, now, u, v);
   for (std::size_t j = 0; j < vehicle_.rolling_tyres.size(); ++j)
     F[static_cast<Index>(contacts + j)] =
         grips(j) ? vehicle_.rolling_tyres[j].cornering_stiffness * slip_angle(j, now, u, v) : 0.0;
+  if (!changes_speed_) return;
+  for (std::size_t m = 0; m < longitudinal_contacts_.size(); ++m)
+    F[static_cast<Index>(contacts + tyres + m)] =
+        vehicle_.contacts[longitudinal_contacts_[m]].longitudinal_mass * now.acceleration;
 }
 
 std::vector<std::string> CoupledSystem::interaction_force_names() const {
   std::vector<std::string> names;
   for (const ContactPoint& contact : vehicle_.contacts) names.push_back(contact.name);
   for (const RollingTyre& tyre : vehicle_.rolling_tyres) names.push_back(tyre.name);
+  if (changes_speed_)
+    for (std::size_t k : longitudinal_contacts_) names.push_back(vehicle_.contacts[k].name + ".longitudinal");
   return names;
 }
 

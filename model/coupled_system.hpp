@@ -52,7 +52,9 @@ class CoupledSystem final : public SecondOrderSystem {
   std::span<const Subsystem> subsystems() const override { return subsystems_; }
   void subsystem_tangent(std::size_t s, TangentCoefficients c, SparseMatrix& G) const override;
   /// F: the contacts' radial forces (N, compression positive, preload included), then the
-  /// rolling tyres' lateral forces on the beam along the running surface's +y (N).
+  /// rolling tyres' lateral forces on the beam along the running surface's +y (N), then, when
+  /// the speed changes, the longitudinal forces of the surface on the tyres that carry the
+  /// train's inertia, along +x (N; m·a).
   void interaction_forces(double t, const Vector& u, const Vector& v, Vector& F) const override;
   /// Modes: one per unilateral contact, on while it touches (docs/theory.md §4.4); its
   /// switching function is the force P + k·g + c·ġ it would carry.
@@ -84,8 +86,14 @@ class CoupledSystem final : public SecondOrderSystem {
   [[nodiscard]] Index vehicle_begin() const { return bridge_unknowns_; }
   /// Station of contact k at time t, m.
   [[nodiscard]] double station(std::size_t k, double t) const {
-    return vehicle_.speed * t - vehicle_.contacts[k].offset;
+    return vehicle_.motion.station(t) - vehicle_.contacts[k].offset;
   }
+  /// Below this speed (m/s) the rolling tyres' slip forces fade out linearly, to none at rest
+  /// (docs/theory.md §4.3): the slip model's damping K_α/v has no meaning at a standstill.
+  static constexpr double kSlipFadeSpeed = 1.0;
+  /// Whether the train's speed changes (a ≠ 0 somewhere): the running tyres' longitudinal
+  /// forces are then in interaction_forces(), after the rolling tyres' lateral ones.
+  [[nodiscard]] bool changes_speed() const { return changes_speed_; }
   [[nodiscard]] TrackGeometry track_geometry(double s) const;
   /// The curve terms on the vehicle's unknowns at time t (N, N·m), added to f, whose
   /// vehicle unknowns start at index `first` (the residual subtracts them: scale −1).
@@ -123,6 +131,10 @@ class CoupledSystem final : public SecondOrderSystem {
     std::vector<TrackGeometry> bodies;               // per curving body, at its station
     std::vector<ReducedBridge::StationFields> fields;  // reduced bridge: per distinct station
     std::size_t fields_used = 0;
+    double speed = 0.0, acceleration = 0.0;  // the train's, m/s and m/s²
+    // The rolling tyres' slip at this speed: α = gain·(ẏ_rel/slip_speed − ψ − κ·lever).
+    double slip_gain = 1.0, slip_speed = 0.0;
+    std::vector<SurfaceRow> longitudinal;  // per longitudinal_contacts_ entry: its patch along x
   };
   /// The kinematics at time t, recomputed only when t differs from the last call's.
   [[nodiscard]] const Kinematics& kinematics(double t) const;
@@ -130,16 +142,16 @@ class CoupledSystem final : public SecondOrderSystem {
   [[nodiscard]] double dynamic_force(std::size_t k, const Kinematics& now, const Vector& u, const Vector& v) const;
   /// α of rolling tyre j (rad), docs/theory.md §4.3.
   [[nodiscard]] double slip_angle(std::size_t j, const Kinematics& now, const Vector& u, const Vector& v) const;
-  /// Whether the rolling tyres' forces are in the model: the train rolls (v > 0).
-  [[nodiscard]] bool rolling() const { return vehicle_.speed > 0.0 && !vehicle_.rolling_tyres.empty(); }
-  /// Whether rolling tyre j grips now: the train rolls and the tyre is not lifted off.
-  [[nodiscard]] bool grips(std::size_t j) const { return rolling() && !lifted(vehicle_.rolling_tyres[j].contact); }
+  /// Whether rolling tyre j grips now: it is not lifted off (at rest its gain is zero).
+  [[nodiscard]] bool grips(std::size_t j) const { return !lifted(vehicle_.rolling_tyres[j].contact); }
+  /// The slip's gain and speed at train speed v (kSlipFadeSpeed).
+  static std::pair<double, double> slip_fade(double v);
   /// ∂r/∂α of rolling tyre j: r gains α times these terms (system indices).
   template <class Visit>
   void for_each_slip_reaction(std::size_t j, const RollingRows& rows, Visit&& visit) const;
   /// ∂α/∂v (per system index) of rolling tyre j; ∂α/∂u is −1 on its heading.
   template <class Visit>
-  void for_each_slip_rate(std::size_t j, const RollingRows& rows, Visit&& visit) const;
+  void for_each_slip_rate(std::size_t j, const Kinematics& now, Visit&& visit) const;
   /// A contact whose force is in the equations now: stiff and not lifted off.
   [[nodiscard]] bool is_active(std::size_t k) const { return is_stiff(k) && !lifted(k); }
   /// k·g + c·ġ whether the contact touches or not: its force would be P plus this.
@@ -154,6 +166,9 @@ class CoupledSystem final : public SecondOrderSystem {
   VehicleModel vehicle_;
   std::vector<SectionPoint> section_points_;  // per contact; unused for the axis
   std::vector<SectionPoint> rolling_patches_;  // per rolling tyre: the running surface, lateral
+  std::vector<std::size_t> longitudinal_contacts_;  // the contacts with a longitudinal mass
+  std::vector<SectionPoint> longitudinal_points_;   // per entry: its patch, read along the axis
+  bool changes_speed_ = false;
   bool rigid_bridge_ = false;
   std::shared_ptr<const TrackIrregularity> irregularity_;
   Vector mass_;

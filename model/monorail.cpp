@@ -40,6 +40,7 @@ const std::vector<std::pair<std::string, Field>>& parameter_table() {
       {"bogie_cg_height", &MonorailCarParameters::bogie_cg_height},
       {"air_spring_height", &MonorailCarParameters::air_spring_height},
       {"body_cg_height", &MonorailCarParameters::body_cg_height},
+      {"traction_height", &MonorailCarParameters::traction_height},
       {"floor_height", &MonorailCarParameters::floor_height},
       {"guide_depth", &MonorailCarParameters::guide_depth},
       {"stabilising_depth", &MonorailCarParameters::stabilising_depth},
@@ -47,6 +48,7 @@ const std::vector<std::pair<std::string, Field>>& parameter_table() {
       {"running_damping", &MonorailCarParameters::running_damping},
       {"cornering_stiffness", &MonorailCarParameters::cornering_stiffness},
       {"aligning_stiffness", &MonorailCarParameters::aligning_stiffness},
+      {"adhesion_coefficient", &MonorailCarParameters::adhesion_coefficient},
       {"guide_stiffness", &MonorailCarParameters::guide_stiffness},
       {"guide_damping", &MonorailCarParameters::guide_damping},
       {"guide_preload", &MonorailCarParameters::guide_preload},
@@ -145,7 +147,7 @@ VehicleModel make_monorail_train(const std::vector<MonorailCarParameters>& cars,
   if (cars.empty()) throw std::invalid_argument("a train needs at least one car");
   TrainBuilder b;
   b.vehicle.description = fmt::format("{}-car straddle-monorail train", cars.size());
-  b.vehicle.speed = speed;
+  b.vehicle.motion = MotionLaw::constant(speed);
   const Index n = static_cast<Index>(cars.size()) * kMonorailDofsPerCar;
   b.vehicle.mass = Vector::Zero(n);
   static constexpr const char* dof_names[] = {"uy", "uz", "roll", "pitch", "yaw"};
@@ -174,6 +176,10 @@ VehicleModel make_monorail_train(const std::vector<MonorailCarParameters>& cars,
                                                     p.floor_height));
     b.vehicle.bodies.push_back(std::move(reported));
     for (int d = 0; d < 5; ++d) b.vehicle.unknown_names.push_back(fmt::format("{} body {}", car_name, dof_names[d]));
+    // A speed change at a: the body's d'Alembert force −M·a at its centre of gravity is held
+    // by the two bogies at the traction height, M·a/2 each; the pair pitches it by
+    // (traction − CG height)·M·a (a force F along x at height c above the CG: moment c·F).
+    b.vehicle.tangential_loads.push_back({body + kPitch, (p.traction_height - p.body_cg_height) * M});
 
     for (int j = 0; j < 2; ++j) {
       const Index bogie = monorail_bogie_dof(car, j, 0);
@@ -201,6 +207,12 @@ VehicleModel make_monorail_train(const std::vector<MonorailCarParameters>& cars,
       // Running tyres: two axles at ±a, two tyres side by side, on the running surface.
       const double static_load = (M / 2 + p.bogie_mass) * kGravity / 4;
       const double contact_c = -p.bogie_cg_height;
+      // A speed change at a: the bogie takes its own −m·a at its centre of gravity and the
+      // body's −M·a/2 at the traction height; its running tyres carry both into the beam, in
+      // the share of their static loads (equal here), at the running surface.
+      const double carried = (M / 2 + p.bogie_mass) / 4;  // kg per running tyre
+      b.vehicle.tangential_loads.push_back(
+          {bogie + kPitch, (p.traction_height - p.bogie_cg_height) * (-M / 2) + 4 * contact_c * carried});
       for (double a : {p.axle_half_spacing, -p.axle_half_spacing})
         for (double side : {1.0, -1.0}) {
           const std::string where = fmt::format("{}_{}", a > 0 ? "front" : "rear", side > 0 ? "left" : "right");
@@ -208,6 +220,7 @@ VehicleModel make_monorail_train(const std::vector<MonorailCarParameters>& cars,
                  {ContactSurface::Kind::running, Side::left, 0.0, side * p.running_tyre_half_track}, bogie,
                  point_weights(a, side * p.running_tyre_half_track, contact_c, 0, 1), p.running_stiffness,
                  p.running_damping, static_load);
+          b.vehicle.contacts.back().longitudinal_mass = carried;
           RollingTyre rolling{fmt::format("{}.running.{}.lateral", bogie_name, where), b.vehicle.contacts.size() - 1};
           const auto lateral = point_weights(a, side * p.running_tyre_half_track, contact_c, 1, 0);
           for (int d = 0; d < 5; ++d)

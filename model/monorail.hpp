@@ -41,6 +41,9 @@ struct MonorailCarParameters {
   double bogie_cg_height = 0.5;         ///< m above the running surface [E]
   double air_spring_height = 1.0;       ///< m above the running surface [E]
   double body_cg_height = 2.1;          ///< m above the running surface [E]
+  /// m above the running surface, where the body's longitudinal force enters each bogie (the
+  /// centre pivot and traction link) [E]
+  double traction_height = 0.5;
   double floor_height = 1.13;           ///< m above the running surface [S]
   double guide_depth = 0.35;            ///< m below the running surface, guide tyre axis [E]
   double stabilising_depth = 1.2;       ///< m below the running surface [E]
@@ -49,6 +52,9 @@ struct MonorailCarParameters {
   double running_damping = 4.0e3;       ///< N·s/m [E]
   double cornering_stiffness = 9.37e3;  ///< N/rad [S, doubtful: Wen & Du 2014]
   double aligning_stiffness = 3.5e3;    ///< N·m/rad [E]
+  /// μ, rubber running tyres on a concrete beam: the largest |a| the train may have is μ·g
+  /// [E] (dry concrete gives 0.6–0.8, wet 0.4–0.5: the wet value, on the safe side)
+  double adhesion_coefficient = 0.45;
   double guide_stiffness = 0.8e6;       ///< N/m [E]
   double guide_damping = 3.0e3;         ///< N·s/m [E]
   double guide_preload = 7.5e3;         ///< N [E]

@@ -13,7 +13,7 @@ double VehicleModel::length() const {
 VehicleModel make_moving_force(double force, double speed) {
   VehicleModel vehicle;
   vehicle.description = "moving force";
-  vehicle.speed = speed;
+  vehicle.motion = MotionLaw::constant(speed);
   vehicle.stiffness.resize(0, 0);
   vehicle.damping.resize(0, 0);
   vehicle.contacts.push_back({.preload = force});
@@ -23,7 +23,7 @@ VehicleModel make_moving_force(double force, double speed) {
 VehicleModel make_sprung_mass(double mass, double stiffness, double damping, double speed) {
   VehicleModel vehicle;
   vehicle.description = "sprung mass";
-  vehicle.speed = speed;
+  vehicle.motion = MotionLaw::constant(speed);
   vehicle.mass = Vector::Constant(1, mass);
   vehicle.stiffness.resize(1, 1);
   vehicle.damping.resize(1, 1);
@@ -31,7 +31,8 @@ VehicleModel make_sprung_mass(double mass, double stiffness, double damping, dou
   vehicle.contacts.push_back({.vehicle_weights = {{0, 1.0}},
                               .stiffness = stiffness,
                               .damping = damping,
-                              .preload = mass * kGravity});
+                              .preload = mass * kGravity,
+                              .longitudinal_mass = mass});
   vehicle.bodies.push_back({.name = "car1", .vertical = 0});
   return vehicle;
 }

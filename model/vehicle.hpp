@@ -8,6 +8,7 @@
 
 #include "core/linear_algebra.hpp"
 #include "model/bridge.hpp"
+#include "model/motion_law.hpp"
 
 namespace monovbi {
 
@@ -52,6 +53,10 @@ struct ContactPoint {
   /// lands where it would rise above (a mode of the system, docs/theory.md §4.4).
   bool unilateral = false;
   BogieId bogie{};  ///< the bogie it is mounted on (monorail trains)
+  /// kg: the mass whose tangential inertia this tyre carries into the surface (a running
+  /// tyre). When the train's speed changes at a, the surface pushes it with m·a along the
+  /// track and the girder takes −m·a there (docs/theory.md §4.6); 0 for tyres that carry none.
+  double longitudinal_mass = 0.0;
 };
 
 /// A rolling tyre's lateral slip (docs/theory.md §4.3): the slip angle
@@ -103,7 +108,7 @@ struct VehicleBody {
 /// gravity appears only through the contact preloads.
 struct VehicleModel {
   std::string description;
-  double speed = 0.0;  ///< m/s, constant
+  MotionLaw motion;  ///< the leading contact's station, speed and acceleration along the track
   Vector mass;                      ///< kg or kg·m², diagonal
   SparseMatrix stiffness, damping;  ///< internal suspension (not the contacts)
   std::vector<std::string> unknown_names;
@@ -111,17 +116,25 @@ struct VehicleModel {
   std::vector<RollingTyre> rolling_tyres;   ///< lateral slip of some contacts (monorail running tyres)
   std::vector<VehicleBody> bodies;
   std::vector<CurvingBody> curving_bodies;  ///< empty for the validation vehicles
+  /// The generalised loads of a speed change, per unit tangential acceleration (kg·m for a
+  /// rotation): each body's d'Alembert force −m·a at its centre of gravity and the
+  /// longitudinal forces its neighbours and tyres pass to it, as moments about its centre of
+  /// gravity (the unknowns have no longitudinal motion). At acceleration a, unknown i gets
+  /// a·coefficient (docs/theory.md §4.6).
+  std::vector<std::pair<Index, double>> tangential_loads;
 
   [[nodiscard]] Index unknowns() const { return static_cast<Index>(mass.size()); }
   /// m: distance from the leading to the trailing contact.
   [[nodiscard]] double length() const;
 };
 
-/// A constant downward force crossing the bridge (Frýba 1972): no unknowns, no body.
+/// A constant downward force crossing the bridge (Frýba 1972) at a constant speed (m/s):
+/// no unknowns, no body, no inertia.
 VehicleModel make_moving_force(double force, double speed);
 
 /// One mass on a spring and damper over one contact point (Yang & Yau 1997), starting in
-/// static equilibrium: the spring carries its weight as preload.
+/// static equilibrium: the spring carries its weight as preload, and its contact the mass's
+/// tangential inertia. At a constant speed (m/s).
 VehicleModel make_sprung_mass(double mass, double stiffness, double damping, double speed);
 
 inline constexpr double kGravity = 9.81;  ///< m/s²

@@ -51,7 +51,7 @@ TEST(BridgeForces, StaticReactionsCarryTheTrainAndTheStructure) {
   const BridgeForces& forces = *simulation.bridge_forces();
   const double length = bridge.length(), train = simulation.system().vehicle().length();
   ASSERT_LT(train, length);
-  const double t = 0.5 * (length + train) / simulation.system().vehicle().speed;  // the train mid-bridge
+  const double t = 0.5 * (length + train) / simulation.system().vehicle().motion.speed(0.0);  // the train mid-bridge
   const Vector u = simulation.static_state(t);
   const std::vector<double> values = forces_at(simulation, t, u);
 
@@ -90,7 +90,7 @@ TEST(BridgeForces, StraightViaductBearingsCarryTheTrainExactly) {
       jiaoxin({"bridge.reduction=\"none\"", "alignment.radius=1e12", "alignment.superelevation=0.0"});
   const Scenario& scenario = simulation.scenario();
   const double length = simulation.system().bridge().length(), train = simulation.system().vehicle().length();
-  const double t = 0.5 * (length + train) / simulation.system().vehicle().speed;
+  const double t = 0.5 * (length + train) / simulation.system().vehicle().motion.speed(0.0);
   const std::vector<double> values = forces_at(simulation, t, simulation.static_state(t));
   double train_weight = 0.0;
   for (const MonorailCarParameters& car : monorail_cars(scenario.vehicle)) train_weight += kGravity * car.total_mass();
