@@ -1,8 +1,5 @@
 // A braking force on Frýba's beam through the whole chain, with every integrator, against the
 // integrator-free modal reference (validation/closed_forms/moving_force_modal.hpp).
-//
-// Not built yet (hence .cpp.in): it needs the scenario keys vehicle.motion.{kind, speed,
-// acceleration, target_speed}. Rename it to .cpp once the scenario reads them.
 
 #include <algorithm>
 #include <cmath>
