@@ -322,6 +322,9 @@ void Simulation::add_probes() {
       const Source source = unknown < 0 ? Source::none : Source::unknown;
       probes_.push_back({body.name + suffix, Quantity::displacement, source, {}, unknown < 0 ? -1 : v0 + unknown});
     }
+    // A speed change pitches the bodies (the nose dives under braking): reported with a motion law.
+    if (scenario_.vehicle.motion_given && body.pitch >= 0)
+      probes_.push_back({body.name + ".pitch", Quantity::displacement, Source::unknown, {}, v0 + body.pitch});
     for (const VehicleBody::Point& point : body.points)
       for (const auto& [suffix, local] : {std::pair{".az", &point.vertical}, std::pair{".ay", &point.lateral}}) {
         Probe probe{body.name + "." + point.name + suffix, Quantity::acceleration, Source::combination};

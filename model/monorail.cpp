@@ -169,7 +169,7 @@ VehicleModel make_monorail_train(const std::vector<MonorailCarParameters>& cars,
     b.vehicle.curving_bodies.push_back({body, body_offset, M, body_mass[kRoll], body_mass[kYaw],
                                         axis_depth + p.body_cg_height});
     const std::string car_name = fmt::format("car{}", k + 1);
-    VehicleBody reported{car_name, body + kVertical, body + kLateral, body + kRoll};
+    VehicleBody reported{car_name, body + kVertical, body + kLateral, body + kRoll, body + kPitch};
     for (int j = 0; j < 2; ++j)  // the floor above each bogie
       reported.points.push_back(monorail_body_point(p, car, fmt::format("floor{}", j + 1),
                                                     j == 0 ? p.bogie_half_distance : -p.bogie_half_distance, 0.0,

@@ -95,6 +95,7 @@ struct VehicleBody {
   Index vertical = -1;  ///< its unknowns (−1: none): vertical and lateral displacement (m) at the CG
   Index lateral = -1;
   Index roll = -1;      ///< rad, about the track's tangent
+  Index pitch = -1;     ///< rad, about the track's lateral axis (+ nose down)
   /// Further points of the body whose accelerations are reported as {name}.{point}.az/.ay
   /// (the floor above each bogie): weights over the vehicle's unknowns.
   struct Point {
