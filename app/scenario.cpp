@@ -420,7 +420,10 @@ std::string read_motion(KeyReader& keys, VehicleSpec& vehicle, const std::filesy
       }
       vehicle.motion = MotionLaw::table(times, speeds, start);
     } catch (const std::exception& e) {
-      keys.fail("vehicle.motion.table", fmt::format("{}: {}", path.string(), e.what()));
+      // The CSV reader's messages name the file already; the speed table's do not.
+      const std::string what = e.what();
+      keys.fail("vehicle.motion.table",
+                what.find(path.string()) != std::string::npos ? what : fmt::format("{}: {}", path.string(), what));
     }
     vehicle.speed = speeds.front();
     vehicle.motion_key = "vehicle.motion.table";
@@ -440,7 +443,12 @@ std::string read_motion(KeyReader& keys, VehicleSpec& vehicle, const std::filesy
   if (!target && *acceleration > 0.0)
     keys.fail("vehicle.motion.target_speed", "missing (required when accelerating: the speed to reach, m/s or _kmh)");
   const double to = target.value_or(0.0);  // braking: to a stop by default
-  if ((to - *speed) * *acceleration <= 0.0)
+  if (to == *speed)
+    keys.fail(target ? target_key : "vehicle.motion.acceleration",
+              target ? fmt::format("the target equals the speed ({:g} m/s): no change of speed (use kind = \"constant\")", to)
+                     : std::string("braking from 0 m/s to a stop (the default target): no change of speed "
+                                   "(use kind = \"constant\")"));
+  if ((to - *speed) * *acceleration < 0.0)
     keys.fail(target ? target_key : "vehicle.motion.acceleration",
               fmt::format("a target of {:g} m/s from {:g} m/s needs an acceleration of the other sign ({:g} m/s² given)",
                           to, *speed, *acceleration));
