@@ -414,11 +414,23 @@ std::string read_motion(KeyReader& keys, VehicleSpec& vehicle, const std::filesy
     try {
       check_file_size(path, "speed table");
       check_csv_header_typos(path, {"t_s", "speed_m_per_s"});
+      std::vector<int> lines;
       for (const csv::NumberRow& row : csv::read_numbers(path, {"t_s", "speed_m_per_s"})) {
         times.push_back(row.values[0]);
         speeds.push_back(row.values[1]);
+        lines.push_back(row.line);
       }
-      vehicle.motion = MotionLaw::table(times, speeds, start);
+      // The law's own checks count rows; the file's lines are what a user edits.
+      try {
+        vehicle.motion = MotionLaw::table(times, speeds, start);
+      } catch (const std::invalid_argument& e) {
+        std::string why = e.what();
+        if (why.starts_with("row ")) {
+          const std::size_t row = std::stoul(why.substr(4)), colon = why.find(": ");
+          why = fmt::format("{}:{}: {}", path.string(), lines.at(row - 1), why.substr(colon + 2));
+        }
+        throw std::invalid_argument(why);
+      }
     } catch (const std::exception& e) {
       // The CSV reader's messages name the file already; the speed table's do not.
       const std::string what = e.what();

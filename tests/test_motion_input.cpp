@@ -127,16 +127,16 @@ TEST_F(MotionInput, AccelerationBeyondAdhesionIsRefused) {
 TEST_F(MotionInput, TableWithTimesNotIncreasingIsRefused) {
   table("back.csv", "0,10\n2,9\n1,8\n");
   expect_refused("kind = \"table\"\ntable = \"back.csv\"\n",
-                 {"vehicle.motion.table = \"back.csv\"", "row 3", "does not increase"});
+                 {"vehicle.motion.table = \"back.csv\"", "back.csv:4", "does not increase"});
   table("same.csv", "0,10\n2,9\n2,8\n");
   expect_refused("kind = \"table\"\ntable = \"same.csv\"\n",
-                 {"vehicle.motion.table = \"same.csv\"", "row 3", "does not increase"});
+                 {"vehicle.motion.table = \"same.csv\"", "same.csv:4", "does not increase"});
 }
 
 TEST_F(MotionInput, TableWithNegativeSpeedIsRefused) {
   table("negative.csv", "0,1\n2,0\n4,-1\n");
   expect_refused("kind = \"table\"\ntable = \"negative.csv\"\n",
-                 {"vehicle.motion.table = \"negative.csv\"", "row 3", "-1", "zero or positive"});
+                 {"vehicle.motion.table = \"negative.csv\"", "negative.csv:4", "-1", "zero or positive"});
 }
 
 TEST_F(MotionInput, TableNotStartingAtZeroIsRefused) {
