@@ -501,25 +501,6 @@ AxisInterpolation Bridge::support_reading(int line, SupportLocation where, const
   return row;
 }
 
-Eigen::Vector3d Bridge::support_force(const Vector& u) const {
-  const Vector internal = full_stiffness_ * (transformation_ * u);
-  Eigen::Vector3d total = Eigen::Vector3d::Zero();
-  for (std::size_t n = 0; n < nodes_.size(); ++n) {
-    Eigen::Vector3d local = Eigen::Vector3d::Zero();
-    for (int dof = 0; dof < 3; ++dof)
-      if (fixed_[n * kDofsPerNode + dof]) local[dof] = internal[static_cast<Index>(n * kDofsPerNode + dof)];
-    total += nodes_[n].frame.transpose() * local;
-  }
-  return total;
-}
-
-double Bridge::pier_base_longitudinal_force(const Vector& u, int line) const {
-  const Vector internal = full_stiffness_ * (transformation_ * u);
-  for (std::size_t n = 0; n < nodes_.size(); ++n)
-    if (nodes_[n].pier_line == line) return internal[static_cast<Index>(n * kDofsPerNode + kUx)];  // base: first node
-  throw std::out_of_range(fmt::format("no pier under support line {}", line));
-}
-
 void Bridge::list_support_sites() {
   const Eigen::Vector3d Z = Eigen::Vector3d::UnitZ();
   const auto level_at = [&](int node) {

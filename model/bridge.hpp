@@ -196,13 +196,6 @@ class Bridge {
   /// Whether unknown i belongs to a pier or cap beam rather than the girder.
   [[nodiscard]] bool is_substructure(Index i) const;
 
-  /// The total force (global components, N) that the supports (pier bases, rigid
-  /// abutments) exert on the structure in the static state u: Σ Rₙᵀ (K_full T u) over the
-  /// fixed DOFs. With loads on free DOFs only, it balances them.
-  [[nodiscard]] Eigen::Vector3d support_force(const Vector& u) const;
-  /// The longitudinal (along-track) force that the pier under support line `line`
-  /// (1 = between spans 1 and 2) receives at its base in the static state u, N.
-  [[nodiscard]] double pier_base_longitudinal_force(const Vector& u, int line) const;
   /// The displacement along `direction` of the point at `offset` (m) from a substructure
   /// node of support line `line` (1 = between spans 1 and 2), u + θ × r, both vectors in the
   /// pier's level frame (x along the track, y level toward +y, z up), as a reading of the

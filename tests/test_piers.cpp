@@ -3,6 +3,7 @@
 // released DOFs that slide, and the rigid-support limit.
 
 #include <cmath>
+#include <stdexcept>
 
 #include <Eigen/SparseLU>
 #include <gtest/gtest.h>
@@ -48,6 +49,33 @@ Vector solve(const Bridge& bridge, const Vector& f) {
   return lu.solve(f);
 }
 
+/// The reaction at a support site in the static state u (loads on free DOFs only: none on
+/// the held ones), in the site's level frame.
+SupportReaction static_reaction(const Bridge& bridge, const SupportSite& site, const Vector& u) {
+  const Vector zero = Vector::Zero(bridge.full_dofs());
+  return bridge.reaction(site, bridge.expand(u), zero, zero, zero);
+}
+
+/// The total force (global components, N) the foundations exert on the structure in the
+/// static state u: the pier bases and the abutments' bearings (the bridge's two ends).
+Eigen::Vector3d foundation_force(const Bridge& bridge, const Vector& u) {
+  Eigen::Vector3d total = Eigen::Vector3d::Zero();
+  for (const SupportSite& site : bridge.support_sites()) {
+    const bool abutment = site.kind == SupportSite::Kind::bearing &&
+                          ((site.span == 0 && !site.span_end) || (site.span == bridge.span_count() - 1 && site.span_end));
+    if (site.kind == SupportSite::Kind::pier_base || abutment)
+      total += site.level.transpose() * static_reaction(bridge, site, u).force;
+  }
+  return total;
+}
+
+/// The longitudinal force (N) the pier of support line `line` receives at its base.
+double pier_base_longitudinal_force(const Bridge& bridge, const Vector& u, int line) {
+  for (const SupportSite& site : bridge.support_sites())
+    if (site.kind == SupportSite::Kind::pier_base && site.line == line) return static_reaction(bridge, site, u).force.x();
+  throw std::out_of_range("no pier base on that line");
+}
+
 Vector point_load(const Bridge& bridge, double s, AxisDirection direction, double P) {
   const AxisInterpolation at = bridge.interpolate(s, direction);
   Vector f = Vector::Zero(bridge.unknowns());
@@ -62,12 +90,12 @@ TEST(Piers, SupportForcesBalanceTheLoads) {
   const Bridge bridge(viaduct(3, 150.0, true));
   for (double s : {7.0, 20.0, 33.3, 45.0}) {
     const Vector u = solve(bridge, point_load(bridge, s, AxisDirection::vertical, -1e5));
-    const Eigen::Vector3d reaction = bridge.support_force(u);
+    const Eigen::Vector3d reaction = foundation_force(bridge, u);
     EXPECT_NEAR(reaction.z(), 1e5, 1e-6 * 1e5) << "s = " << s;
     EXPECT_NEAR(std::hypot(reaction.x(), reaction.y()), 0.0, 1e-6 * 1e5) << "s = " << s;
   }
   const Vector u = solve(bridge, point_load(bridge, 30.0, AxisDirection::lateral, 2e4));
-  EXPECT_NEAR(bridge.support_force(u).norm(), 2e4, 1e-6 * 2e4);
+  EXPECT_NEAR(foundation_force(bridge, u).norm(), 2e4, 1e-6 * 2e4);
 }
 
 // An expansion bearing lets the girder slide: a longitudinal pull on span 1, whose end on
@@ -84,7 +112,7 @@ TEST(Piers, ExpansionBearingTransmitsNoLongitudinalForce) {
   };
   const Bridge expansion(spec);
   const Vector u = solve(expansion, pull(expansion));
-  EXPECT_NEAR(expansion.pier_base_longitudinal_force(u, 1), 0.0, 1e-6 * 1e5);
+  EXPECT_NEAR(pier_base_longitudinal_force(expansion, u, 1), 0.0, 1e-6 * 1e5);
   const double girder_end = expansion.girder_dof(u, 0, 10, 0), next_start = expansion.girder_dof(u, 1, 0, 0);
   EXPECT_GT(std::abs(girder_end - next_start), 1e-7);  // span 1's end slid past span 2's start
 
@@ -92,7 +120,7 @@ TEST(Piers, ExpansionBearingTransmitsNoLongitudinalForce) {
   spec.supports.span_start = BearingType::expansion;  // span 1 now held at pier 1 only
   const Bridge fixed(spec);
   const Vector v = solve(fixed, pull(fixed));
-  EXPECT_NEAR(std::abs(fixed.pier_base_longitudinal_force(v, 1)), 1e5, 1e-6 * 1e5);
+  EXPECT_NEAR(std::abs(pier_base_longitudinal_force(fixed, v, 1)), 1e5, 1e-6 * 1e5);
 }
 
 // Piers made 10⁶ times stiffer than concrete converge to the rigid supports: the girder's
