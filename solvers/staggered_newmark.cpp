@@ -87,7 +87,11 @@ class StaggeredNewmark final : public newmark::FixedStepIntegrator {
 
   void step(const SecondOrderSystem& system, double, double dt, double t_next,
             newmark::State& state, SolverCounters& counters) override {
-    if (dt != factored_dt_) factor_blocks(system, dt, t_next);
+    // The blocks are a constant approximation of the tangent (the iteration converges to the
+    // same step whatever they are), so a step that differs from the factored one by rounding
+    // only keeps them: the output times k/rate drift in their last bits as t grows, and past
+    // t ≈ 8 s at 1 kHz almost every step would refactor.
+    if (std::abs(dt - factored_dt_) > kSameStep * dt) factor_blocks(system, dt, t_next);
     update_.begin_step(state.u, state.v, state.a, dt);
     a_next_ = state.a;
     update_.end_state(a_next_, u_next_, v_next_);
@@ -169,6 +173,7 @@ class StaggeredNewmark final : public newmark::FixedStepIntegrator {
     }
   }
 
+  static constexpr double kSameStep = 1e-9;  // relative: step sizes this close share the factors
   newmark::NewmarkUpdate update_;
   double tolerance_;
   int max_iterations_;
