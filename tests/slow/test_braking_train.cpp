@@ -26,6 +26,8 @@
 // - generalized-alpha: Δt = 10 µs (at 50 µs −4.3 %: its error follows neither Δt nor the
 //   midpoint);
 // - ida, arkode: rtol 1e-7 (at 1e-4: +0.83 % and −0.65 %; they stop at the breakpoint).
+// Generalized-α at 10 µs is 0.96 % below the reference, and takes most of the test's
+// 12 minutes (2-core machine).
 
 #include <algorithm>
 #include <map>
