@@ -75,6 +75,15 @@ class SecondOrderSystem {
   /// being integrated), so that a jump is never seen from the wrong side.
   [[nodiscard]] virtual std::vector<double> breakpoints(double t0, double t1) const = 0;
 
+  /// Times in (t0, t1) where the forcing itself jumps, not only its rate (the train's
+  /// acceleration changing at once), ascending: a subset of breakpoints(). A fixed-step
+  /// scheme ends a step at each and evaluates that step at the jump's left limit, so that a
+  /// step never straddles one. The default: none.
+  [[nodiscard]] virtual std::vector<double> discontinuities(double t0, double t1) const {
+    (void)t0, (void)t1;
+    return {};
+  }
+
   /// Partition of the unknowns for staggered schemes, in order, covering [0, size()).
   [[nodiscard]] virtual std::span<const Subsystem> subsystems() const = 0;
 

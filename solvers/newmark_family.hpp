@@ -3,8 +3,10 @@
 // Newmark schemes share — Newmark's update formulas, the fixed-step loop over the output
 // times, and the translation of a singular tangent into a SolverError.
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -140,18 +142,39 @@ class FixedStepIntegrator : public Integrator {
 
     Vector physical_a(system.size());
     double dt_previous = 0.0;
+    const std::vector<double> jumps = system.discontinuities(output_times.front(), output_times.back());
+    auto next_jump = jumps.begin();
+    std::vector<double> piece_ends;
     for (std::size_t k = 0; k + 1 < output_times.size(); ++k) {
       const double t_begin = output_times[k], t_end = output_times[k + 1];
-      const long n = steps_in_interval(t_end - t_begin, max_dt_);
-      double dt = (t_end - t_begin) / static_cast<double>(n);
-      // Intervals of a uniform grid differ in their last bits; one Δt lets a scheme keep its
-      // factorizations.
-      if (std::abs(dt - dt_previous) <= 1e-12 * dt) dt = dt_previous;
-      dt_previous = dt;
-      for (long i = 0; i < n; ++i) {
-        const double t = t_begin + static_cast<double>(i) * dt;
-        const double t_next = i + 1 == n ? t_end : t_begin + static_cast<double>(i + 1) * dt;
-        step_in_consistent_modes(system, t, dt, t_next, state, counters);
+      // The interval in pieces that end at the forcing's jumps inside it (a jump within
+      // rounding of an output time is taken as at it), each piece in equal steps.
+      const double resolution = 1e-12 * std::max(1.0, std::abs(t_end));
+      piece_ends.clear();
+      bool ends_at_jump = false;
+      for (; next_jump != jumps.end() && *next_jump <= t_end + resolution; ++next_jump) {
+        if (*next_jump >= t_end - resolution) ends_at_jump = true;
+        else if (*next_jump > t_begin + resolution) piece_ends.push_back(*next_jump);
+      }
+      piece_ends.push_back(t_end);
+      double a = t_begin;
+      for (std::size_t p = 0; p < piece_ends.size(); ++p) {
+        const double b = piece_ends[p];
+        const bool at_jump = p + 1 < piece_ends.size() || ends_at_jump;
+        const long n = steps_in_interval(b - a, max_dt_);
+        double dt = (b - a) / static_cast<double>(n);
+        // Intervals of a uniform grid differ in their last bits; one Δt lets a scheme keep its
+        // factorizations.
+        if (std::abs(dt - dt_previous) <= 1e-12 * dt) dt = dt_previous;
+        dt_previous = dt;
+        for (long i = 0; i < n; ++i) {
+          const double t = a + static_cast<double>(i) * dt;
+          double t_next = i + 1 == n ? b : a + static_cast<double>(i + 1) * dt;
+          // The step that ends at a jump sees the forcing from before it (its left limit).
+          if (i + 1 == n && at_jump) t_next = std::nextafter(b, -std::numeric_limits<double>::infinity());
+          step_in_consistent_modes(system, t, dt, t_next, state, counters);
+        }
+        a = b;
       }
       accelerations_from_equations_of_motion(system, t_end, state.u, state.v, physical_a);
       ++counters.residual_evaluations;
