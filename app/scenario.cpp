@@ -400,6 +400,8 @@ std::string read_motion(KeyReader& keys, VehicleSpec& vehicle, const std::filesy
   const auto target = speed_pair(keys, "vehicle.motion.target_speed", target_key);
   const auto acceleration = keys.optional_number("vehicle.motion.acceleration", "m/s²");
   const auto table = keys.optional_string("vehicle.motion.table");
+  const auto jerk = keys.optional_number_or_infinity("vehicle.motion.jerk", "m/s³");
+  if (jerk && !(*jerk > 0.0)) keys.fail("vehicle.motion.jerk", "must be positive (m/s³), or inf for a step in the acceleration");
   const auto only_for = [&](bool present, const std::string& key, const char* kinds) {
     if (present) keys.fail(key, fmt::format("only with vehicle.motion.kind = {} (here \"{}\")", kinds, *kind));
   };
@@ -408,6 +410,7 @@ std::string read_motion(KeyReader& keys, VehicleSpec& vehicle, const std::filesy
     only_for(speed.has_value(), speed_key, "\"constant\" or \"uniform\"");
     only_for(acceleration.has_value(), "vehicle.motion.acceleration", "\"uniform\"");
     only_for(target.has_value(), target_key, "\"uniform\"");
+    only_for(jerk.has_value(), "vehicle.motion.jerk", "\"uniform\"");
     if (!table) keys.fail("vehicle.motion.table", "missing (required with kind = \"table\": a CSV of t_s,speed_m_per_s)");
     const std::filesystem::path path = file.parent_path() / *table;
     std::vector<double> times, speeds;
@@ -447,6 +450,7 @@ std::string read_motion(KeyReader& keys, VehicleSpec& vehicle, const std::filesy
   if (*kind == "constant") {
     only_for(acceleration.has_value(), "vehicle.motion.acceleration", "\"uniform\"");
     only_for(target.has_value(), target_key, "\"uniform\"");
+    only_for(jerk.has_value(), "vehicle.motion.jerk", "\"uniform\"");
     vehicle.motion = MotionLaw::constant(*speed, start);
     return speed_key;
   }
@@ -464,7 +468,7 @@ std::string read_motion(KeyReader& keys, VehicleSpec& vehicle, const std::filesy
     keys.fail(target ? target_key : "vehicle.motion.acceleration",
               fmt::format("a target of {:g} m/s from {:g} m/s needs an acceleration of the other sign ({:g} m/s² given)",
                           to, *speed, *acceleration));
-  vehicle.motion = MotionLaw::uniform(*speed, *acceleration, to, start);
+  vehicle.motion = MotionLaw::uniform(*speed, *acceleration, to, start, jerk.value_or(INFINITY));
   vehicle.motion_key = "vehicle.motion.acceleration";
   return std::max(*speed, to) == *speed ? speed_key : target_key;
 }

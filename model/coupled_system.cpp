@@ -107,7 +107,7 @@ CoupledSystem::CoupledSystem(std::shared_ptr<const Bridge> bridge, VehicleModel 
     rolling_patches_.push_back({surface.across, bridge_->running_surface().offset_z, 1.0, 0.0});
   }
   const auto& knots = vehicle_.motion.knots();
-  changes_speed_ = std::any_of(knots.begin(), knots.end(), [](const MotionLaw::Knot& k) { return k.a != 0.0; });
+  changes_speed_ = std::any_of(knots.begin(), knots.end(), [](const MotionLaw::Knot& k) { return k.a != 0.0 || k.j != 0.0; });
   for (std::size_t k = 0; k < vehicle_.contacts.size(); ++k) {
     if (vehicle_.contacts[k].longitudinal_mass == 0.0) continue;
     const SectionPoint& p = section_points_[k];  // the axis itself for an axis contact

@@ -51,7 +51,7 @@ class CoupledSystem final : public SecondOrderSystem {
   std::vector<double> breakpoints(double t0, double t1) const override;
   /// Where the motion law's acceleration jumps: the d'Alembert and longitudinal tyre loads do.
   std::vector<double> discontinuities(double t0, double t1) const override {
-    return vehicle_.motion.breakpoints(t0, t1);
+    return vehicle_.motion.jumps(t0, t1);
   }
   std::span<const Subsystem> subsystems() const override { return subsystems_; }
   void subsystem_tangent(std::size_t s, TangentCoefficients c, SparseMatrix& G) const override;

@@ -2,6 +2,7 @@
 // How the train moves along the track: the station of its leading contact s(t), its speed
 // v(t) and its tangential acceleration a(t) (docs/theory.md §4.6).
 
+#include <cmath>
 #include <optional>
 #include <span>
 #include <string>
@@ -9,15 +10,16 @@
 
 namespace monovbi {
 
-/// A motion of piecewise-constant acceleration: from each knot on, a is constant until the
-/// next; after the last knot the train runs on at its last speed (or stands, at speed 0).
-/// The speed is continuous and never negative: the train does not reverse. a(t) jumps at
-/// the knots, which are the law's breakpoints.
+/// A motion of piecewise-constant jerk: from each knot on, da/dt is constant until the next
+/// (zero for a piecewise-constant acceleration); after the last knot the train runs on at
+/// its last speed (or stands, at speed 0). The speed is continuous and never negative: the
+/// train does not reverse. The knots are the law's breakpoints; a(t) itself jumps at those
+/// where the acceleration changes at once (an infinite jerk).
 class MotionLaw {
  public:
-  /// From time t on: station s (m), speed v (m/s), acceleration a (m/s²).
+  /// From time t on: station s (m), speed v (m/s), acceleration a (m/s²), jerk j (m/s³).
   struct Knot {
-    double t, s, v, a;
+    double t, s, v, a, j = 0.0;
   };
 
   /// A train at rest at station 0 for ever.
@@ -26,7 +28,11 @@ class MotionLaw {
   static MotionLaw constant(double speed, double start_station = 0.0);
   /// From `speed` at `acceleration` (m/s², < 0 braking) until `target_speed`, then at it
   /// (target 0: a stop, then standing). The acceleration must lead from speed to target.
-  static MotionLaw uniform(double speed, double acceleration, double target_speed, double start_station = 0.0);
+  /// It is reached and left at `jerk` (m/s³ > 0): a rises from 0 to `acceleration` and
+  /// falls back to 0 as the target is reached (not reaching `acceleration` when the speed
+  /// change is too small for it); an infinite jerk switches it on and off at once.
+  static MotionLaw uniform(double speed, double acceleration, double target_speed, double start_station = 0.0,
+                           double jerk = INFINITY);
   /// Speeds (m/s) at times (s, increasing, the first 0) joined by straight lines: a is
   /// constant between the rows; after the last row the train runs on at its speed.
   static MotionLaw table(std::span<const double> times, std::span<const double> speeds, double start_station = 0.0);
@@ -42,8 +48,10 @@ class MotionLaw {
   /// The first time ≥ 0 the leading contact reaches station s; none if it never does (it
   /// stops before) or if it starts beyond s.
   [[nodiscard]] std::optional<double> time_at(double s) const;
-  /// The times in (t0, t1) where a(t) jumps, ascending.
+  /// The knots in (t0, t1) where a(t) or its rate changes, ascending.
   [[nodiscard]] std::vector<double> breakpoints(double t0, double t1) const;
+  /// The knots in (t0, t1) where a(t) itself jumps, ascending.
+  [[nodiscard]] std::vector<double> jumps(double t0, double t1) const;
 
   [[nodiscard]] double start_station() const { return knots_.front().s; }
   [[nodiscard]] double initial_speed() const { return frozen_ ? 0.0 : knots_.front().v; }

@@ -1,6 +1,7 @@
 // The train's motion law: stations, speeds and accelerations of its three kinds, the inverse
 // (when a station is reached), the breakpoints where a(t) jumps, and what it refuses.
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <vector>
@@ -46,6 +47,34 @@ TEST(MotionLaw, UniformBrakingStopsAndStands) {
   EXPECT_DOUBLE_EQ(law.max_speed(), 20.0);
   EXPECT_DOUBLE_EQ(law.max_abs_acceleration(), 2.0);
   EXPECT_FALSE(law.is_constant());
+}
+
+// A finite jerk J ramps a over τ = |a|/J at each end: continuous a, the stop τ later than at
+// an infinite jerk and v₀τ/2 further on (the speed is the step law's smoothed by a box of
+// width τ), and no jump for a fixed-step scheme to split at. A speed change too small to
+// reach |a| peaks at √(|Δv| J).
+TEST(MotionLaw, UniformWithJerkRampsTheAcceleration) {
+  const MotionLaw law = MotionLaw::uniform(20.0, -2.0, 0.0, 0.0, 4.0);  // τ = 0.5 s
+  EXPECT_DOUBLE_EQ(law.acceleration(0.0), 0.0);
+  EXPECT_DOUBLE_EQ(law.acceleration(0.25), -1.0);
+  EXPECT_DOUBLE_EQ(law.acceleration(5.0), -2.0);
+  EXPECT_NEAR(law.knots().back().t, 10.5, 1e-12);
+  EXPECT_NEAR(law.station(30.0), 20.0 * 0.25 + 100.0, 1e-9);
+  EXPECT_EQ(law.speed(30.0), 0.0);
+  EXPECT_TRUE(law.jumps(0.0, 30.0).empty());
+  EXPECT_EQ(law.breakpoints(0.0, 30.0).size(), 3u);
+  for (double t = 0.0; t < 10.4; t += 0.173) EXPECT_NEAR(*law.time_at(law.station(t)), t, 1e-9) << t;
+  double worst = 0.0;  // a is continuous across the knots
+  for (const MotionLaw::Knot& k : law.knots())
+    worst = std::max(worst, std::abs(law.acceleration(k.t) - law.acceleration(std::nextafter(k.t, 0.0))));
+  EXPECT_LT(worst, 1e-9);
+  const MotionLaw small = MotionLaw::uniform(10.0, -2.0, 9.0, 0.0, 4.0);  // |Δv| = 1 < |a|²/J = 1
+  EXPECT_NEAR(small.max_abs_acceleration(), 2.0, 1e-12);
+  const MotionLaw smaller = MotionLaw::uniform(10.0, -2.0, 9.75, 0.0, 4.0);
+  EXPECT_NEAR(smaller.max_abs_acceleration(), 1.0, 1e-12);
+  EXPECT_NEAR(smaller.speed(10.0), 9.75, 1e-12);
+  // An infinite jerk: a jumps at the stop.
+  EXPECT_EQ(MotionLaw::uniform(20.0, -2.0, 0.0).jumps(0.0, 30.0), std::vector<double>{10.0});
 }
 
 // time_at inverts station over the whole motion, starting from rest too.

@@ -1,7 +1,7 @@
 // The braking train on the Jiao-Xin viaduct (scenarios/jiaoxin-braking.toml: 4 cars from
-// 50 km/h at -1.2 m/s² to a stop on span 2, 15 s, bridge forces on) with every integrator,
-// against the source paper's scheme, newmark-staggered (docs/validation.md, "A braking
-// train").
+// 50 km/h at -1.2 m/s², reached and left at a jerk of 1 m/s³, to a stop on span 2, 16 s,
+// bridge forces on) with every integrator, against the source paper's scheme,
+// newmark-staggered (docs/validation.md, "A braking train").
 //
 // The criterion is 1 %: the five integrators solve the same discrete model (the same
 // reduced bridge, vehicles and contacts), so their peaks may differ only by their own time
@@ -11,23 +11,12 @@
 // centres of gravity) and the largest longitudinal bearing reaction |fx|, all sampled at
 // the scenario's 1 kHz output.
 //
-// The settings are tighter than the scenario's, because span 2's VVA is the first output
-// sample after the stop (t = 11.575 s, 0.926 ms after it): there a(t) jumps to 0, the
-// tangential loads on the girder drop by 193 kN at once, and the mid-span vertical
-// acceleration jumps to 0.449 m/s², then falls by 0.29 m/s² per ms through the sample, so a
-// 1 % agreement needs the jump placed within 5 µs. At the scenario's settings the sample is
-// 0.295 m/s² with the Newmark family at Δt = 1 ms (the trapezoidal rule takes the jump at
-// the midpoint of the step that holds it, and its end is the sample), 0.166 with
-// generalized-α, 0.146 and 0.144 with IDA and ARKODE: 51 % apart, while the other four peaks
-// agree within 0.07 % (docs/validation.md, "A braking train"). Here:
-// - newmark-staggered, newmark: Δt = 50 µs, whose step holding the stop has its midpoint
-//   0.93 µs from it (+0.25 % against IDA at rtol 1e-9; Δt = 10 µs gives +0.19 %, the
-//   bound that holds wherever the stop falls; Δt = 0.1 ms −4.6 %);
-// - generalized-alpha: Δt = 10 µs (at 50 µs −4.3 %: its error follows neither Δt nor the
-//   midpoint);
-// - ida, arkode: rtol 1e-7 (at 1e-4: +0.83 % and −0.65 %; they stop at the breakpoint).
-// Generalized-α at 10 µs is 0.96 % below the reference, and takes most of the test's
-// 12 minutes (2-core machine).
+// Every integrator runs at the scenario's settings but generalized-α, at Δt = 0.5 ms: its
+// numerical damping (ρ∞ = 0.8) at 1 ms takes 1.9 % off span 2's VVA, a small peak (0.12
+// m/s², at 5.4 m/s) whose content is mostly the reduced bridge's stiff correction shapes;
+// at 0.5 ms it is 0.4 % above newmark-staggered, as IDA and ARKODE are (measured 2026-12-17,
+// docs/validation.md). With an infinite jerk (the brake on and off at once) the load jumps at
+// the stop and the sampled VVA just after it is method-dependent: docs/validation.md.
 
 #include <algorithm>
 #include <map>
@@ -69,9 +58,7 @@ const Peaks& braking_peaks(const std::string& integrator) {
   auto found = cache.find(integrator);
   if (found != cache.end()) return found->second;
   std::vector<std::string> sets{"solver.name=\"" + integrator + "\""};
-  if (integrator == "newmark-staggered" || integrator == "newmark") sets.push_back("solver.dt=5e-5");
-  if (integrator == "generalized-alpha") sets.push_back("solver.dt=1e-5");
-  if (integrator == "ida" || integrator == "arkode") sets.push_back("solver.rtol=1e-7");
+  if (integrator == "generalized-alpha") sets.push_back("solver.dt=5e-4");
   return cache.emplace(integrator, peaks_of(run_scenario("jiaoxin-braking.toml", sets).history)).first->second;
 }
 
