@@ -253,6 +253,25 @@ TEST_F(MotionInput, UniformBrakingIsReadInStationsAndSpeeds) {
   EXPECT_NEAR(m.max_abs_acceleration(), 1.0, 1e-12);
 }
 
+// With a jerk of 2 m/s³ the same braking ramps a over 0.5 s at each end: it stops 0.5 s
+// later and v₀τ/2 = 2 m further on: at 24 m instead of 22 m.
+TEST_F(MotionInput, UniformBrakingWithAJerkIsRead) {
+  const MotionLaw m = load_scenario(write("kind = \"uniform\"\nspeed_kmh = 28.8\nacceleration = -1\njerk = 2\n"
+                                          "start_station = -10\n")).vehicle.motion;
+  EXPECT_NEAR(m.acceleration(0.25), -0.5, 1e-12);
+  EXPECT_NEAR(m.knots().back().t, 8.5, 1e-12);
+  EXPECT_NEAR(m.station(20.0), 24.0, 1e-9);
+  EXPECT_TRUE(m.jumps(0.0, 20.0).empty());
+}
+
+TEST_F(MotionInput, JerkMustBePositiveAndUniform) {
+  expect_refused("kind = \"uniform\"\nspeed = 10\nacceleration = -1\njerk = 0\n",
+                 {"vehicle.motion.jerk = 0", "must be positive"});
+  expect_refused("kind = \"uniform\"\nspeed = 10\nacceleration = -1\njerk = -3\n",
+                 {"vehicle.motion.jerk = -3", "must be positive"});
+  expect_refused("kind = \"constant\"\nspeed = 10\njerk = 1\n", {"vehicle.motion.jerk = 1", "only with"});
+}
+
 TEST_F(MotionInput, UniformAccelerationIsReadInStationsAndSpeeds) {
   const Scenario s = load_scenario(
       write("kind = \"uniform\"\nspeed = 5\nacceleration = 0.5\ntarget_speed_kmh = 54\nstart_station = -10\n", ""));
