@@ -6,46 +6,65 @@
 
 namespace monovbi {
 
-BridgeForces::BridgeForces(const Bridge& bridge, int reported_spans) : bridge_(bridge) {
-  for (const SupportSite& site : bridge.support_sites()) {
-    const bool bearing = site.kind == SupportSite::Kind::bearing;
-    // A pier between two reported spans; the buffer spans of a cut viaduct carry its error.
-    if (bearing ? site.span >= reported_spans : site.line >= reported_spans) continue;
-    sites_.push_back(site);
-    const std::string prefix = bearing ? fmt::format("span{}.bearing_{}", site.span + 1, site.span_end ? "end" : "start")
-                                       : fmt::format("pier{}.base", site.line);
-    for (const char* component : {"fx", "fy", "fz", "mx"}) columns_.push_back(prefix + "." + component);
-    if (!bearing)
-      for (const char* component : {"my", "mz"}) columns_.push_back(prefix + "." + component);
+BridgeForces::BridgeForces(const Bridge& bridge, const ReducedBridge* reduced, int reported_spans, bool supports,
+                           const std::vector<SectionObservation>& sections, ForceRecoveryMethod method)
+    : bridge_(bridge), recovery_(bridge, reduced, method) {
+  const auto add_section = [&](const std::string& prefix, int span, double at, std::array<bool, 6> reported) {
+    sections_.push_back({span, at, reported});
+    for (std::size_t c = 0; c < kSectionComponentNames.size(); ++c)
+      if (reported[c]) columns_.push_back(fmt::format("{}.{}", prefix, kSectionComponentNames[c]));
+  };
+  if (supports) {
+    for (const SupportSite& site : bridge.support_sites()) {
+      const bool bearing = site.kind == SupportSite::Kind::bearing;
+      // A pier between two reported spans; the buffer spans of a cut viaduct carry its error.
+      if (bearing ? site.span >= reported_spans : site.line >= reported_spans) continue;
+      sites_.push_back(site);
+      const std::string prefix = bearing ? fmt::format("span{}.bearing_{}", site.span + 1, site.span_end ? "end" : "start")
+                                         : fmt::format("pier{}.base", site.line);
+      for (const char* component : {"fx", "fy", "fz", "mx"}) columns_.push_back(prefix + "." + component);
+      if (!bearing)
+        for (const char* component : {"my", "mz"}) columns_.push_back(prefix + "." + component);
+    }
   }
-  // The weight's static state, on the finite-element bridge also when the run is reduced.
-  const Vector f = bridge.self_weight_load(kGravity), u = bridge.expand(bridge.self_weight_state(kGravity));
+  // The sites' columns first, then the sections'.
+  if (supports)
+    for (int span = 0; span < reported_spans; ++span)
+      add_section(fmt::format("span{}.mid", span + 1), span, 0.5, {true, true, true, true, true, true});
+  for (const SectionObservation& section : sections) add_section(section.name, section.span - 1, section.at, section.components);
+
+  // The weight's static state, on the finite-element bridge also when the run is reduced;
+  // the weight is lumped at the nodes, so no load lies inside an element.
+  const Vector f = bridge.self_weight_load(kGravity);
   const Vector zero = Vector::Zero(bridge.full_dofs());
-  for (const SupportSite& site : sites_) append(bridge.reaction(site, u, zero, zero, f), site, self_weight_);
+  append_all({bridge.expand(bridge.self_weight_state(kGravity)), zero, zero}, f, {}, self_weight_);
+  f_ = Vector::Zero(bridge.full_dofs());
 }
 
-Vector BridgeForces::expand(const CoupledSystem& system, const Vector& x) const {
-  if (const ReducedBridge* reduced = system.reduced())
-    return bridge_.expand(reduced->basis() * x.head(reduced->unknowns()));
-  return bridge_.expand(x.head(bridge_.unknowns()));
-}
-
-void BridgeForces::append(const SupportReaction& reaction, const SupportSite& site, std::vector<double>& values) const {
-  values.insert(values.end(), reaction.force.data(), reaction.force.data() + 3);
-  values.push_back(reaction.moment.x());
-  if (site.kind == SupportSite::Kind::pier_base) values.insert(values.end(), {reaction.moment.y(), reaction.moment.z()});
+void BridgeForces::append_all(const FullBridgeState& state, const Vector& f_full, const std::vector<GirderLoad>& loads,
+                              std::vector<double>& values) const {
+  for (const SupportSite& site : sites_) {
+    const SupportReaction reaction = bridge_.reaction(site, state.u, state.v, state.a, f_full);
+    values.insert(values.end(), reaction.force.data(), reaction.force.data() + 3);
+    values.push_back(reaction.moment.x());
+    if (site.kind == SupportSite::Kind::pier_base) values.insert(values.end(), {reaction.moment.y(), reaction.moment.z()});
+  }
+  for (const Section& section : sections_) {
+    const SectionForces forces = bridge_.section_forces(section.span, section.at, state.u, state.v, loads);
+    for (int c = 0; c < 6; ++c)
+      if (section.reported[static_cast<std::size_t>(c)]) values.push_back(c < 3 ? forces.force[c] : forces.moment[c - 3]);
+  }
 }
 
 void BridgeForces::read(const CoupledSystem& system, double t, const Vector& u, const Vector& v, const Vector& a,
                         std::vector<double>& values) const {
-  Vector f = Vector::Zero(bridge_.full_dofs());
+  f_.setZero();
   system.girder_loads(t, u, v, loads_);
-  for (const CoupledSystem::GirderLoad& load : loads_)
-    bridge_.add_nodal_load(load.station, load.point, load.along, load.turning, f);
-  const Vector u_full = expand(system, u), v_full = expand(system, v), a_full = expand(system, a);
+  for (const GirderLoad& load : loads_) bridge_.add_nodal_load(load.station, load.point, load.along, load.turning, f_);
+  recovery_.recover(u, v, a, f_, state_);
   std::size_t k = values.size();
-  for (const SupportSite& site : sites_) append(bridge_.reaction(site, u_full, v_full, a_full, f), site, values);
-  // The weight's reactions on top of the train's (the displacements are from that state).
+  append_all(state_, f_, loads_, values);
+  // The weight's forces on top of the train's (the displacements are from that state).
   for (double w : self_weight_) values[k++] += w;
 }
 

@@ -123,7 +123,7 @@ nlohmann::ordered_json make_summary(const Simulation& simulation, const RunResul
   summary["units"] = {{"uz_max", "m"}, {"uy_max", "m"}, {"az_max", "m/s^2"}, {"ay_max", "m/s^2"}, {"wall_s", "s"},
                       {"sperling_vertical", "-"}, {"sperling_lateral", "-"}, {"aw_vertical", "m/s^2"},
                       {"aw_lateral", "m/s^2"}, {"window_s", "s"}, {"roll_max", "rad"}, {"modes_up_to_hz", "Hz"},
-                      {"highest_mode_hz", "Hz"}, {"bridge_forces", "N (fx, fy, fz), N*m (mx, my, mz)"}};
+                      {"highest_mode_hz", "Hz"}, {"bridge_forces", "N (fx, fy, fz, N, Vy, Vz), N*m (mx, my, mz, T, My, Mz)"}};
   return summary;
 }
 
@@ -132,7 +132,9 @@ nlohmann::ordered_json amplification_summary(const Simulation& simulation, const
   for (int i = 1; i <= simulation.reported_spans(); ++i) effects.push_back({fmt::format("span{}.mid.uz", i), 0.0});
   if (const BridgeForces* forces = simulation.bridge_forces())
     for (std::size_t k = 0; k < forces->columns().size(); ++k)
-      if (const std::string& c = forces->columns()[k]; c.starts_with("pier") && (c.ends_with(".mx") || c.ends_with(".my")))
+      if (const std::string& c = forces->columns()[k];
+          (c.starts_with("pier") && (c.ends_with(".mx") || c.ends_with(".my"))) ||
+          (c.starts_with("span") && c.ends_with(".mid.My")))
         effects.push_back({c, forces->self_weight()[k]});
   const auto peak = [](const History& h, const std::string& column, double base) {
     const std::size_t j = h.column(column);

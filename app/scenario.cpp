@@ -766,9 +766,9 @@ void read_irregularity(KeyReader& keys, IrregularitySpec& irregularity, const st
   if (auto measured = keys.optional_string("irregularity.measured")) irregularity.measured = file.parent_path() / *measured;
 }
 
-/// One table of an [[output.*points]] array: its keys checked against those allowed, then its
-/// fields read, every error under the array's key as "point N: …", or "point N (NAME): …" once
-/// the name is known.
+/// One table of an [[output.*points]] or [[output.sections]] array: its keys checked against
+/// those allowed, then its fields read, every error under the array's key as "point N: …"
+/// ("section N: …"), or "point N (NAME): …" once the name is known.
 class PointEntry {
  public:
   PointEntry(KeyReader& keys, std::string array, std::size_t index, const toml::table& table,
@@ -779,7 +779,8 @@ class PointEntry {
   }
 
   [[noreturn]] void fail(const std::string& why) const {
-    keys_.fail(array_, fmt::format("point {}{}", number_, why.starts_with("(") ? " " + why : ": " + why));
+    const char* noun = array_ == "output.sections" ? "section" : "point";
+    keys_.fail(array_, fmt::format("{} {}{}", noun, number_, why.starts_with("(") ? " " + why : ": " + why));
   }
   [[noreturn]] void fail_named(const std::string& why) const { fail(fmt::format("({}): {}", name_, why)); }
 
@@ -799,6 +800,7 @@ class PointEntry {
   [[nodiscard]] std::optional<std::int64_t> integer(const char* key) const { return integer_value(table_.get(key)); }
   [[nodiscard]] std::optional<double> number(const char* key) const { return number_value(table_.get(key)); }
   [[nodiscard]] std::optional<std::string> text(const char* key) const { return table_[key].value<std::string>(); }
+  [[nodiscard]] const toml::array* array(const char* key) const { return table_[key].as_array(); }
 
   /// The coordinate `axis` (m) where it is given: a finite number, within ±limit if one is set.
   [[nodiscard]] std::optional<double> coordinate(const char* axis, std::optional<double> limit = {}) const {
@@ -909,6 +911,39 @@ void read_output(KeyReader& keys, OutputSpec& output, const BridgeSpec& bridge) 
         entry.fail_named(fmt::format("car {} has this point twice", point.car));
     output.car_points.push_back(point);
   });
+  read_point_entries(keys, "output.sections", {"name", "span", "at", "components"}, [&](PointEntry& entry) {
+    SectionObservation section;
+    section.name = entry.name(&names);
+    const auto span = entry.integer("span");
+    if (!span || *span < 1 || *span > static_cast<std::int64_t>(bridge.spans.size()))
+      entry.fail_named(fmt::format("span must be an integer from 1 to {} (a section of the girder)", bridge.spans.size()));
+    const auto at = entry.number("at");
+    if (!at || !(*at >= 0.0 && *at <= 1.0))
+      entry.fail_named("at must be a fraction of the span in [0, 1] (a section of the girder)");
+    section.span = static_cast<int>(*span), section.at = *at;
+    if (entry.contains("components")) {
+      const toml::array* components = entry.array("components");
+      const std::string allowed = fmt::format("\"{}\"", fmt::join(kSectionComponentNames, "\", \""));
+      if (!components || components->empty())
+        entry.fail_named(fmt::format("components must be a non-empty array of {}", allowed));
+      section.components.fill(false);
+      for (const toml::node& item : *components) {
+        const auto name = item.value<std::string>();
+        const auto found = name ? std::find(kSectionComponentNames.begin(), kSectionComponentNames.end(), *name)
+                                : kSectionComponentNames.end();
+        if (found == kSectionComponentNames.end())
+          entry.fail_named(fmt::format("component {} is not a section force (one of {})",
+                                       name ? "\"" + *name + "\"" : "(not a string)", allowed));
+        section.components[static_cast<std::size_t>(found - kSectionComponentNames.begin())] = true;
+      }
+    }
+    output.sections.push_back(section);
+  });
+  if (auto method = keys.optional_string("output.force_recovery")) {
+    if (*method == "mode-acceleration") output.force_recovery = ForceRecoveryMethod::mode_acceleration;
+    else if (*method == "mode-displacement") output.force_recovery = ForceRecoveryMethod::mode_displacement;
+    else keys.fail("output.force_recovery", "must be \"mode-acceleration\" or \"mode-displacement\"");
+  }
   output.rate = checked(keys, "output.rate", keys.number_or("output.rate", output.rate, "Hz"), positive,
                         "must be positive (Hz)");
   if (auto duration = keys.optional_number("output.duration", "s"))
@@ -1004,6 +1039,7 @@ void check_limits(KeyReader& keys, const Scenario& scenario, bool allow_large_ou
   for (const ObservationPoint& point : scenario.output.points) columns += point.direction ? 7 : 4;
   for (const SupportObservationPoint& point : scenario.output.support_points) columns += point.direction ? 7 : 4;
   columns += 2 * static_cast<double>(scenario.output.car_points.size());
+  columns += 6 * static_cast<double>(scenario.output.sections.size());
   for (const VehicleBody& body : vehicle.bodies) columns += 2 + 2 * static_cast<double>(body.points.size());
   if (rows > kMaxOutputRows && !allow_large_output)
     keys.fail(scenario.output.duration ? "output.duration" : "output.rate",

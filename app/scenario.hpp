@@ -8,6 +8,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "model/bridge.hpp"
@@ -89,14 +90,30 @@ struct CarObservationPoint {
   double z = 0.0;  ///< m, above the running surface
 };
 
+/// The section-force components, in the order of SectionForces' force then moment.
+inline constexpr std::array<std::string_view, 6> kSectionComponentNames{"N", "Vy", "Vz", "T", "My", "Mz"};
+
+/// An [[output.sections]] entry: the stress resultants of a girder section (docs/output.md).
+struct SectionObservation {
+  std::string name;
+  int span = 1;     ///< 1-based
+  double at = 0.5;  ///< fraction of the span from its start, [0, 1]
+  /// Which of N, Vy, Vz, T, My, Mz (kSectionComponents' order) it reports: all unless given.
+  std::array<bool, 6> components{true, true, true, true, true, true};
+};
+
 struct OutputSpec {
   std::vector<ObservationPoint> points;
   std::vector<SupportObservationPoint> support_points;
   std::vector<CarObservationPoint> car_points;
   double rate = 1000.0;             ///< Hz, uniform output sampling
   std::optional<double> duration;   ///< s; unset: until the vehicle leaves the last span
+  std::vector<SectionObservation> sections;
   /// The bearings' reactions and the pier bases' forces and moments as history columns.
   bool bridge_forces = false;
+  /// How a reduced bridge's forces are read (output.force_recovery): mode acceleration, exact
+  /// in statics, or the kept modes' displacements, for comparison.
+  ForceRecoveryMethod force_recovery = ForceRecoveryMethod::mode_acceleration;
 };
 
 /// [irregularity]: the surfaces' profiles (docs/irregularity.md).

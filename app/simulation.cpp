@@ -144,6 +144,7 @@ int reached_spans(const Scenario& scenario, const MotionLaw& motion, double dura
   int reached = 0;
   for (double start = 0.0; reached < static_cast<int>(spans.size()) && start <= head; ++reached) start += spans[reached];
   for (const ObservationPoint& point : scenario.output.points) reached = std::max(reached, point.span);
+  for (const SectionObservation& section : scenario.output.sections) reached = std::max(reached, section.span);
   for (const SupportObservationPoint& point : scenario.output.support_points)
     reached = std::max(reached, point.pier + 1);  // the pier under the end of span `pier`
   return reached;
@@ -219,7 +220,10 @@ Simulation::Simulation(const Scenario& scenario) : scenario_(scenario) {
                                             reduced_);
   add_probes();
   add_force_sums();
-  if (scenario.output.bridge_forces) bridge_forces_ = std::make_unique<const BridgeForces>(*bridge_, reported_spans_);
+  if (scenario.output.bridge_forces || !scenario.output.sections.empty())
+    bridge_forces_ = std::make_unique<const BridgeForces>(*bridge_, reduced_.get(), reported_spans_,
+                                                          scenario.output.bridge_forces, scenario.output.sections,
+                                                          scenario.output.force_recovery);
 }
 
 double Simulation::Probe::read(const Vector& u, const Vector& v, const Vector& a) const {

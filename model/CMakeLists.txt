@@ -5,6 +5,7 @@ add_library(monovbi_model
   bridge.cpp
   modal_analysis.cpp
   reduced_bridge.cpp
+  force_recovery.cpp
   motion_law.cpp
   vehicle.cpp
   monorail.cpp

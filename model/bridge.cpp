@@ -369,7 +369,21 @@ Bridge::NodalReading Bridge::nodal_reading(double s, const SectionPoint& point) 
   reading.element = element_at(s);
   if (reading.element < 0) return reading;
   const Element& element = elements_[reading.element];
-  const double xi = std::clamp((s - element.start) / element.length, 0.0, 1.0);
+  local_reading(reading.element, std::clamp((s - element.start) / element.length, 0.0, 1.0), point, reading);
+  // Into the nodes' frames through Tᵀ, T block diagonal (one rotation per node for its
+  // translations and its rotations): four 3×3 products, not a 12×12 one (this function is a
+  // quarter of a staggered run's time).
+  for (int b = 0; b < 4; ++b) {
+    const Eigen::Matrix3d& to_local = element.to_local[b / 2];
+    reading.value.segment<3>(3 * b) = to_local.transpose() * reading.value.segment<3>(3 * b).eval();
+    reading.slope.segment<3>(3 * b) = to_local.transpose() * reading.slope.segment<3>(3 * b).eval();
+  }
+  return reading;
+}
+
+void Bridge::local_reading(int e, double xi, const SectionPoint& point, NodalReading& reading) const {
+  const Element& element = elements_[e];
+  reading.element = e;
   const HermiteShape shape = hermite_shape(xi, element.chord);
   const double to_station = element.chord / element.length;  // d(chord coordinate)/ds
 
@@ -404,16 +418,7 @@ Bridge::NodalReading Bridge::nodal_reading(double s, const SectionPoint& point) 
   // set of unknowns (the tangent's pattern) depends only on the element.
   const bool lateral_used = dy != 0.0 || lateral_bend != 0.0, vertical_used = dz != 0.0 || vertical_bend != 0.0;
   reading.used = {dx != 0.0, lateral_used, vertical_used, twist != 0.0, vertical_used, lateral_used};
-
-  // Into the nodes' frames through Tᵀ, T block diagonal (one rotation per node for its
-  // translations and its rotations): four 3×3 products, not a 12×12 one (this function is a
-  // quarter of a staggered run's time).
-  for (int b = 0; b < 4; ++b) {
-    const Eigen::Matrix3d& to_local = element.to_local[b / 2];
-    reading.value.segment<3>(3 * b).noalias() = to_local.transpose() * value.segment<3>(3 * b);
-    reading.slope.segment<3>(3 * b).noalias() = to_local.transpose() * slope.segment<3>(3 * b);
-  }
-  return reading;
+  reading.value = value, reading.slope = slope;
 }
 
 AxisInterpolation Bridge::interpolate(double s, const SectionPoint& point) const {
@@ -554,6 +559,49 @@ SupportReaction Bridge::reaction(const SupportSite& site, const Vector& u_full, 
   }
   const Eigen::Matrix3d to_level = site.level * nodes_[site.node].frame.transpose();
   return {to_level * local.head<3>(), to_level * local.tail<3>()};
+}
+
+SectionForces Bridge::section_forces(int span, double at, const Vector& u_full, const Vector& v_full,
+                                    const std::vector<GirderLoad>& loads) const {
+  if (span < 0 || span >= span_count() || !(at >= 0.0 && at <= 1.0))
+    throw std::invalid_argument(fmt::format("no girder section at span {}, fraction {}", span + 1, at));
+  const int local = std::min(static_cast<int>(at * elements_per_span_), elements_per_span_ - 1);
+  const int e = span * elements_per_span_ + local;
+  const Element& element = elements_[e];
+  const double xi = std::clamp(at * elements_per_span_ - local, 0.0, 1.0);
+  const std::array<int, 2> node{element.first_node, element.second_node};
+  // The element's end forces in its own frame: what its nodes exert on it.
+  Eigen::Matrix<double, 12, 1> deformation;
+  for (int b = 0; b < 4; ++b) {
+    const Index first = static_cast<Index>(node[b / 2]) * kDofsPerNode + 3 * (b % 2);
+    deformation.segment<3>(3 * b) =
+        element.to_local[b / 2] * (u_full.segment<3>(first) + rayleigh_a1_ * v_full.segment<3>(first));
+  }
+  const Eigen::Matrix<double, 12, 1> end = local_stiffness(*element.section, element.chord) * deformation;
+  Eigen::Vector3d node_force = end.head<3>(), node_moment = end.segment<3>(3);
+  const Eigen::Vector3d section{xi * element.chord, 0.0, 0.0};
+  Eigen::Vector3d force = Eigen::Vector3d::Zero(), moment = Eigen::Vector3d::Zero();  // loads behind, about the section
+  NodalReading reading;
+  for (const GirderLoad& load : loads) {
+    if (element_at(load.station) != e) continue;
+    const double xi_load = std::clamp((load.station - element.start) / element.length, 0.0, 1.0);
+    // The load's consistent share at the first node is not an end force: the element carries it.
+    local_reading(e, xi_load, load.point, reading);
+    node_force -= load.along * reading.value.head<3>() + load.turning * reading.slope.head<3>();
+    node_moment -= load.along * reading.value.segment<3>(3) + load.turning * reading.slope.segment<3>(3);
+    if (xi_load > xi + 1e-9) continue;  // a load at the section (to round-off) is behind it
+    // Behind the section: its resultant, from its virtual work on the element's rigid
+    // motions — a force along the direction at the point, a moment from the slope term.
+    const Eigen::Vector3d d{load.point.direction_x, load.point.direction_y, load.point.direction_z};
+    const Eigen::Vector3d at_point{xi_load * element.chord, load.point.offset_y, load.point.offset_z};
+    const Eigen::Vector3d turning_axis = Eigen::Vector3d::UnitX().cross(d) * (element.chord / element.length);
+    force += load.along * d;
+    moment += (at_point - section).cross(load.along * d) + load.turning * turning_axis;
+  }
+  force += node_force;
+  moment += node_moment + (-section).cross(node_force);
+  // The part behind the section is in equilibrium under these and the section's forces.
+  return {-force, -moment};
 }
 
 Eigen::Vector3d Bridge::resultant(const Vector& f_full) const {

@@ -116,6 +116,25 @@ struct SurfaceRow {
   void scatter(double scale, Vector& x) const;
 };
 
+/// A load on the girder: `along`·(the reading of `point` at `station`) + `turning`·(its
+/// slope along the station), as its virtual work; a force along the point's direction (N)
+/// and a moment (N·m) on the slope of that reading (Bridge::add_nodal_load).
+struct GirderLoad {
+  double station;
+  SectionPoint point;
+  double along, turning;  // N, N·m
+};
+
+/// The stress resultants at a girder section, in the section's frame (x along the axis in
+/// travel direction, y lateral to the left, z up, canted with the track): what the girder
+/// ahead of the section exerts on the girder behind it, about the section's centroid —
+/// force (N, V_y, V_z), N; moment (T, M_y, M_z), N·m. N is positive in tension; a sagging
+/// span has M_y < 0 (M_y = ∫ z σ dA, M_z = −∫ y σ dA).
+struct SectionForces {
+  Eigen::Vector3d force = Eigen::Vector3d::Zero();
+  Eigen::Vector3d moment = Eigen::Vector3d::Zero();
+};
+
 /// Global directions at the girder axis: vertical = up (Z), lateral = level, to the left
 /// of travel (the outside of a right-hand curve).
 enum class AxisDirection { vertical, lateral };
@@ -206,6 +225,9 @@ class Bridge {
   /// ones included: what the unknowns expand into, u_full = T u.
   [[nodiscard]] Index full_dofs() const { return transformation_.rows(); }
   [[nodiscard]] Vector expand(const Vector& u) const { return transformation_ * u; }
+  /// Nodal loads over the full DOFs as loads on the unknowns, Tᵀ f_full (a fixed DOF's load
+  /// goes to its support, a tied one's to its master).
+  [[nodiscard]] Vector restrict(const Vector& f_full) const { return transformation_.transpose() * f_full; }
   /// f_full += the nodal loads (consistent with the element's shape functions) of a load that
   /// does work on the reading of `point` at station s: `along`·(its value) + `turning`·(its
   /// slope along the station) — a force along the point's direction (N), and a moment (N·m)
@@ -219,6 +241,14 @@ class Bridge {
   /// f_full: the support's share of M a + C v + K u − f at the node's held DOFs.
   [[nodiscard]] SupportReaction reaction(const SupportSite& site, const Vector& u_full, const Vector& v_full,
                                          const Vector& a_full, const Vector& f_full) const;
+  /// The section forces at fraction `at` ∈ [0, 1] of span `span` (0-based) in a state
+  /// (u_full, v_full) under `loads`: the elastic and stiffness-proportional damping forces of
+  /// the element there, K_e (u + a₁ v), less its own loads' consistent nodal forces, carried
+  /// to the section by the equilibrium of the element's part behind it. Exact for the frame
+  /// element under point loads; the lumped masses sit at the nodes, so no inertia lies
+  /// between. At a node, the section just ahead of it, loads at the node behind it.
+  [[nodiscard]] SectionForces section_forces(int span, double at, const Vector& u_full, const Vector& v_full,
+                                             const std::vector<GirderLoad>& loads) const;
   /// The static state of the structure under its own weight (gravity g, m/s², along −Z on
   /// every node's lumped mass), over the unknowns, and that load over the full DOFs.
   [[nodiscard]] Vector self_weight_load(double gravity) const;
@@ -266,6 +296,9 @@ class Bridge {
     std::array<bool, 6> used{};  // element-frame DOFs whose weight is not identically zero
   };
   [[nodiscard]] NodalReading nodal_reading(double s, const SectionPoint& point) const;
+  /// The same weights on the element-frame DOFs of `element` at ξ ∈ [0, 1] (before the
+  /// rotation into the nodes' frames).
+  void local_reading(int element, double xi, const SectionPoint& point, NodalReading& reading) const;
   [[nodiscard]] int element_at(double s) const;
   [[nodiscard]] int girder_node(int span, int n) const { return span * (elements_per_span_ + 1) + n; }
 

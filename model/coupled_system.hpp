@@ -67,13 +67,8 @@ class CoupledSystem final : public SecondOrderSystem {
   bool set_modes(std::span<const int> direction) override;
   /// Whether contact k is lifted off (unilateral contacts only).
   [[nodiscard]] bool lifted(std::size_t k) const { return lifted_[k] != 0; }
-  /// A load the vehicle puts on the girder: `along`·(the reading of `point` at `station`) +
-  /// `turning`·(its slope), as in Bridge::add_nodal_load.
-  struct GirderLoad {
-    double station;
-    SectionPoint point;
-    double along, turning;  // N, N·m
-  };
+  /// A load the vehicle puts on the girder (Bridge::add_nodal_load).
+  using GirderLoad = monovbi::GirderLoad;
   /// The tyres' loads on the girder at time t in the state (u, v): each contact's force
   /// (preload included) against its surface's direction, each gripping rolling tyre's
   /// cornering force at its patch and aligning torque. Empty on a rigid track.

@@ -23,6 +23,14 @@ struct ReductionSpec {
   int correction_points = 3;
 };
 
+/// How forces are read off a reduced bridge (ForceRecovery, docs/theory.md §3.4).
+enum class ForceRecoveryMethod {
+  /// u from K u = f − M a − C v on the full bridge: exact in statics (the default).
+  mode_acceleration,
+  /// u = B q, the kept coordinates' displacements: for comparison only.
+  mode_displacement,
+};
+
 /// A reduction that cannot be built as asked (no mode below the cutoff, too many modes):
 /// bad input, not a failure of the solver.
 class ReductionError : public std::invalid_argument {

@@ -87,8 +87,13 @@ double at(const History& h, const std::string& column, double t) {
 // transients have decayed (the suspension's modes are damped by 20–35 % of critical), and
 // the bearings carry the car's inertia: their longitudinal reactions sum to M·a. Their only
 // other load is the girder's own axial inertia, nil at these rates; the tolerance is 0.5 %.
-TEST(Braking, BearingsCarryTheTrainsInertia) {
-  const Simulation simulation(load_scenario(write_scenario("bearings", kBrakingTable, 12.0), {}));
+// On every bridge model: the reduced bridge's forces by mode acceleration.
+class BrakingOnEveryModel : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(BrakingOnEveryModel, BearingsCarryTheTrainsInertia) {
+  const Simulation simulation(load_scenario(write_scenario("bearings", kBrakingTable, 12.0),
+                                            {parse_override(fmt::format("bridge.reduction=\"{}\"", GetParam()))}));
+  ASSERT_EQ(simulation.system().reduced() != nullptr, GetParam() == "modal");
   const RunResult r = simulation.run();
   const MonorailCarParameters car = monorail_cars(simulation.scenario().vehicle).front();
   const double t = 8.0, a = -0.2;
@@ -102,6 +107,9 @@ TEST(Braking, BearingsCarryTheTrainsInertia) {
   EXPECT_EQ(at(r.history, "car1.running_fx", 0.5), 0.0);
   EXPECT_EQ(at(r.history, "car1.running_fx", 11.5), 0.0);
 }
+
+INSTANTIATE_TEST_SUITE_P(Braking, BrakingOnEveryModel, ::testing::Values("none", "modal"),
+                         [](const auto& info) { return info.param == "modal" ? "reduced" : "fe"; });
 
 // On a rigid track, the car body's pitch under braking is static once the onset's transient
 // has decayed: its d'Alembert force M_c·a at the centre of gravity, held at the traction
