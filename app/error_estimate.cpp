@@ -158,7 +158,40 @@ std::vector<PeakSequence> peaks_of(const Json& summary) {
   return peaks;
 }
 
-Json estimate_errors(const Simulation& simulation, const Json& base_summary, int runs, std::ostream* progress) {
+namespace {
+
+/// The reduction's share of the peaks' error: the same run, with the same integrator
+/// settings, on the finite-element bridge the reduction is built from. A rerun at a higher
+/// cutoff was tried and is not enough: on a curve part of the lateral peaks' difference does
+/// not shrink with the cutoff (docs/validation.md, "The reduced bridge against the
+/// finite-element bridge").
+Json reduction_share(const Simulation& simulation, const std::vector<PeakSequence>& peaks, std::ostream* progress) {
+  const auto started = std::chrono::steady_clock::now();
+  Scenario full = simulation.scenario();
+  const ReductionSpec spec = *full.reduction;
+  full.reduction.reset();
+  if (progress) fmt::print(*progress, "error estimate: rerun on the finite-element bridge (the reduction's share)\n");
+  const Simulation reference(full);
+  const std::vector<PeakSequence> exact = peaks_of(make_summary(reference, reference.run()));
+  if (exact.size() != peaks.size()) throw std::logic_error("the finite-element rerun reports other peaks");
+  Json out;
+  out["reference"] = "finite-element bridge, the run's integrator settings";
+  out["modes_up_to_hz"] = spec.modes_up_to;
+  out["correction_points"] = spec.correction_points;
+  for (std::size_t j = 0; j < peaks.size(); ++j) {
+    const double effect = peaks[j].peaks.front() - exact[j].peaks.front();
+    out[peaks[j].group][peaks[j].probe][peaks[j].key] = {
+        {"estimate", effect}, {"relative", relative_or_null(effect, exact[j].peaks.front())},
+        {"finite_element", exact[j].peaks.front()}};
+  }
+  out["wall_s"] = elapsed_s(started);
+  return out;
+}
+
+}  // namespace
+
+Json estimate_errors(const Simulation& simulation, const Json& base_summary, int runs, std::ostream* progress,
+                     bool reduction_share_too) {
   const RefinementPlan plan = plan_refinement(simulation.scenario().solver, runs, 1.0 / simulation.scenario().output.rate);
   std::vector<PeakSequence> peaks = peaks_of(base_summary);
   const auto started = std::chrono::steady_clock::now();
@@ -190,6 +223,8 @@ Json estimate_errors(const Simulation& simulation, const Json& base_summary, int
     out[p.group][p.probe][p.key] = std::move(q);
   }
   out["reruns_wall_s"] = elapsed_s(started);
+  if (reduction_share_too && simulation.system().reduced())
+    out["reduction"] = reduction_share(simulation, peaks, progress);
   if (plan.coupling_rerun) {
     const auto coupling_started = std::chrono::steady_clock::now();
     const std::vector<PeakSequence> tighter = rerun(*plan.coupling_rerun, "at coupling tolerance E/100");
@@ -219,11 +254,12 @@ void print_error_estimate(std::ostream& out, const Json& summary) {
   fmt::print(out, "\nerror estimate ({}, runs at {}){}\n",
              step ? "Richardson extrapolation in the step" : "tolerance refinement", fmt::join(runs, ", "),
              step && e["runs"].size() == 2 ? fmt::format(": formal order {} assumed", e["formal_order"].get<int>()) : "");
-  const bool coupling = e.contains("coupling");
+  const bool coupling = e.contains("coupling"), reduction = e.contains("reduction");
   // With rtol/10 and rtol/100 the ratio of successive changes: 10 where the error ∝ rtol.
   const bool ratios = !step && e["runs"].size() == 3;
-  fmt::print(out, "{:<24}{:<10}{:>14}{:>14}{:>10}{:>8}{}{}\n", "peak", "", "value", "est. error", "relative", "order",
-             ratios ? fmt::format("{:>10}", "ratio q") : "", coupling ? fmt::format("{:>16}", "coupling E/100") : "");
+  fmt::print(out, "{:<24}{:<10}{:>14}{:>14}{:>10}{:>8}{}{}{}\n", "peak", "", "value", "est. error", "relative", "order",
+             ratios ? fmt::format("{:>10}", "ratio q") : "", coupling ? fmt::format("{:>16}", "coupling E/100") : "",
+             reduction ? fmt::format("{:>12}", "reduction") : "");
   for (const char* group : {"bridge", "vehicles"}) {
     if (!e.contains(group)) continue;
     for (const auto& [probe, keys] : e[group].items())
@@ -240,12 +276,19 @@ void print_error_estimate(std::ostream& out, const Json& summary) {
         std::string effect;
         if (coupling)
           effect = fmt::format("{:>16.3e}", e["coupling"][group][probe][key]["effect"].get<double>());
-        fmt::print(out, "{:<24}{:<10}{:>14.6g}{:>14.3e}{:>10}{:>8}{}{}\n", probe, key, value, q["estimate"].get<double>(),
-                   relative, order, ratio, effect);
+        std::string share;
+        if (reduction) {
+          const Json& r = e["reduction"][group][probe][key]["relative"];
+          share = r.is_null() ? fmt::format("{:>12}", "-") : fmt::format("{:>+12.2e}", r.get<double>());
+        }
+        fmt::print(out, "{:<24}{:<10}{:>14.6g}{:>14.3e}{:>10}{:>8}{}{}{}\n", probe, key, value, q["estimate"].get<double>(),
+                   relative, order, ratio, effect, share);
       }
   }
-  fmt::print(out, "(SI units as summary.json; * formal order assumed; {:.2f} s of reruns)\n",
-             e["reruns_wall_s"].get<double>() + (coupling ? e["coupling"]["wall_s"].get<double>() : 0.0));
+  fmt::print(out, "(SI units as summary.json; * formal order assumed;{} {:.2f} s of reruns)\n",
+             reduction ? " reduction: the reduced bridge's peak against the finite-element bridge's, relative;" : "",
+             e["reruns_wall_s"].get<double>() + (coupling ? e["coupling"]["wall_s"].get<double>() : 0.0) +
+                 (reduction ? e["reduction"]["wall_s"].get<double>() : 0.0));
 }
 
 }  // namespace monovbi

@@ -1,7 +1,8 @@
 #pragma once
 // `monovbi run --error-estimate`: the run's peaks rerun on the same built model with a finer
 // step (Richardson extrapolation in Δt) or a tighter tolerance (ida, arkode), and the
-// base peaks' errors estimated from the sequence (docs/output.md, "Error estimate").
+// base peaks' errors estimated from the sequence, and on a reduced bridge the reduction's
+// share apart (docs/output.md, "Error estimate").
 
 #include <optional>
 #include <string>
@@ -57,9 +58,12 @@ PeakErrorEstimate estimate_tolerance_error(const std::vector<double>& peaks);
 std::vector<PeakSequence> peaks_of(const nlohmann::ordered_json& summary);
 
 /// Runs the plan's reruns on `simulation` (the model is not rebuilt) and returns the
-/// summary.json section "error_estimate". `progress` receives one line per rerun (may be null).
+/// summary.json section "error_estimate"; on a reduced bridge it adds "reduction", the
+/// peaks' differences from a rerun on the finite-element bridge (built for it), unless
+/// `reduction_share` is false.
+/// `progress` receives one line per rerun (may be null).
 nlohmann::ordered_json estimate_errors(const Simulation& simulation, const nlohmann::ordered_json& base_summary,
-                                       int runs, std::ostream* progress);
+                                       int runs, std::ostream* progress, bool reduction_share = true);
 
 /// The table printed beside the peaks: each peak with its estimated error and order.
 void print_error_estimate(std::ostream& out, const nlohmann::ordered_json& summary);

@@ -5,7 +5,7 @@
 // support, and the forces read from them break equilibrium there; the mode-acceleration
 // method takes the displacements from the full stiffness instead, K u = f − M a − C v with
 // a = B q̈ and v = B q̇, which is exact in statics (Craig & Kurdila 2006, ch. 14;
-// docs/theory.md §3.4).
+// docs/theory.md §3, "Forces on a reduced bridge").
 
 #include <memory>
 

@@ -23,7 +23,7 @@ struct ReductionSpec {
   int correction_points = 3;
 };
 
-/// How forces are read off a reduced bridge (ForceRecovery, docs/theory.md §3.4).
+/// How forces are read off a reduced bridge (ForceRecovery, docs/theory.md §3, "Forces on a reduced bridge").
 enum class ForceRecoveryMethod {
   /// u from K u = f − M a − C v on the full bridge: exact in statics (the default).
   mode_acceleration,

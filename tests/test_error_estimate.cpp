@@ -115,7 +115,7 @@ std::vector<std::pair<double, double>> estimated_and_true(const TrueErrorCase& c
   const auto& converged = references[c.scenario];
   const Simulation simulation(load({"solver.name=\"" + solver + "\"", setting}));
   const auto summary = make_summary(simulation, simulation.run());
-  const auto estimate = estimate_errors(simulation, summary, runs, nullptr);
+  const auto estimate = estimate_errors(simulation, summary, runs, nullptr, /*reduction_share=*/false);
   std::vector<std::pair<double, double>> out;
   for (const auto& [group, probe, key] :
        {std::tuple{"bridge", c.bridge_probe, "uz_max"}, std::tuple{"vehicles", std::string("car1"), "az_max"}}) {
@@ -155,6 +155,38 @@ TEST(ErrorEstimate, AdaptiveToleranceEstimateWithinFactorThree) {
   expect_within_factor(estimated_and_true(kYangYau, "arkode", "solver.rtol=1e-4", 2), 3.0);
   expect_within_factor(estimated_and_true(kJiaoxin, "arkode", "solver.rtol=1e-4", 2), 3.0);
   expect_within_factor({estimated_and_true(kJiaoxin, "ida", "solver.rtol=1e-4", 2).front()}, 3.0);
+}
+
+// On a reduced bridge the estimate adds the reduction's share: each peak's difference from
+// the same run (same integrator and step) on the finite-element bridge, reported apart; on
+// the finite-element bridge there is none.
+TEST(ErrorEstimate, ReductionShareIsTheDifferenceFromTheFiniteElementBridge) {
+  const auto load = [](const std::string& reduction) {
+    std::vector<Override> overrides;
+    for (const char* set : {"vehicle.cars=1", "output.duration=1.5", "solver.dt=2e-3"})
+      overrides.push_back(parse_override(set));
+    overrides.push_back(parse_override("bridge.reduction=" + reduction));
+    return load_scenario(testing::scenario_path("jiaoxin.toml"), overrides);
+  };
+  const Simulation reduced(load("\"modal\"")), full(load("\"none\""));
+  const auto summary = make_summary(reduced, reduced.run()), reference = make_summary(full, full.run());
+  const auto estimate = estimate_errors(reduced, summary, 2, nullptr);
+  ASSERT_TRUE(estimate.contains("reduction"));
+  const auto& share = estimate["reduction"];
+  EXPECT_EQ(share["modes_up_to_hz"].get<double>(), 60.0);
+  int compared = 0;
+  for (const char* group : {"bridge", "vehicles"})
+    for (const auto& [probe, keys] : summary[group].items())
+      for (const auto& [key, value] : keys.items()) {
+        const double fe = reference[group][probe][key].get<double>();
+        EXPECT_NEAR(share[group][probe][key]["estimate"].get<double>(), value.get<double>() - fe,
+                    1e-12 * std::abs(fe)) << probe << " " << key;
+        ++compared;
+      }
+  EXPECT_GT(compared, 20);
+  // The reduction's share is not the time step's: the two differ on the girder's peaks.
+  EXPECT_NE(share["bridge"]["span1.mid"]["az_max"]["estimate"], estimate["bridge"]["span1.mid"]["az_max"]["estimate"]);
+  EXPECT_FALSE(estimate_errors(full, reference, 2, nullptr).contains("reduction"));
 }
 
 using Outcome = testing::CliOutcome;
