@@ -6,9 +6,9 @@
 
 namespace monovbi {
 
-BridgeForces::BridgeForces(const Bridge& bridge, const ReducedBridge* reduced, int reported_spans, bool supports,
-                           const std::vector<SectionObservation>& sections, ForceRecoveryMethod method)
-    : bridge_(bridge), recovery_(bridge, reduced, method) {
+BridgeForces::BridgeForces(const Bridge& bridge, std::shared_ptr<const ForceRecovery> recovery, int reported_spans,
+                           bool supports, const std::vector<SectionObservation>& sections)
+    : bridge_(bridge), recovery_(std::move(recovery)) {
   const auto add_section = [&](const std::string& prefix, int span, double at, std::array<bool, 6> reported) {
     sections_.push_back({span, at, reported});
     for (std::size_t c = 0; c < kSectionComponentNames.size(); ++c)
@@ -38,7 +38,6 @@ BridgeForces::BridgeForces(const Bridge& bridge, const ReducedBridge* reduced, i
   const Vector f = bridge.self_weight_load(kGravity);
   const Vector zero = Vector::Zero(bridge.full_dofs());
   append_all({bridge.expand(bridge.self_weight_state(kGravity)), zero, zero}, f, {}, self_weight_);
-  f_ = Vector::Zero(bridge.full_dofs());
 }
 
 void BridgeForces::append_all(const FullBridgeState& state, const Vector& f_full, const std::vector<GirderLoad>& loads,
@@ -58,12 +57,13 @@ void BridgeForces::append_all(const FullBridgeState& state, const Vector& f_full
 
 void BridgeForces::read(const CoupledSystem& system, double t, const Vector& u, const Vector& v, const Vector& a,
                         std::vector<double>& values) const {
-  f_.setZero();
-  system.girder_loads(t, u, v, loads_);
-  for (const GirderLoad& load : loads_) bridge_.add_nodal_load(load.station, load.point, load.along, load.turning, f_);
-  recovery_.recover(u, v, a, f_, state_);
+  recovery_->recover(system, t, u, v, a, scratch_);
+  read(scratch_, values);
+}
+
+void BridgeForces::read(const RecoveredBridge& bridge, std::vector<double>& values) const {
   std::size_t k = values.size();
-  append_all(state_, f_, loads_, values);
+  append_all(bridge.state, bridge.f_full, bridge.loads, values);
   // The weight's forces on top of the train's (the displacements are from that state).
   for (double w : self_weight_) values[k++] += w;
 }

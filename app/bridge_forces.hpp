@@ -6,6 +6,7 @@
 // (ForceRecovery), so that they hold static equilibrium wherever the train stands.
 
 #include <array>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -19,8 +20,8 @@ class BridgeForces {
  public:
   /// `supports`: the bearings of spans 1 … reported_spans and the piers between them, and
   /// the section forces at each of those spans' mid-span; then the `sections` asked for.
-  BridgeForces(const Bridge& bridge, const ReducedBridge* reduced, int reported_spans, bool supports,
-               const std::vector<SectionObservation>& sections, ForceRecoveryMethod method);
+  BridgeForces(const Bridge& bridge, std::shared_ptr<const ForceRecovery> recovery, int reported_spans, bool supports,
+               const std::vector<SectionObservation>& sections);
 
   /// "span1.bearing_start.fz", "pier1.base.my", "span2.mid.My", "NAME.Vz", …: four
   /// components per bearing (fx, fy, fz, mx), six per pier base (fx, fy, fz, mx, my, mz),
@@ -28,11 +29,13 @@ class BridgeForces {
   [[nodiscard]] const std::vector<std::string>& columns() const { return columns_; }
   /// The same columns under the structure's own weight alone (static).
   [[nodiscard]] const std::vector<double>& self_weight() const { return self_weight_; }
-  [[nodiscard]] ForceRecoveryMethod method() const { return recovery_.method(); }
+  [[nodiscard]] ForceRecoveryMethod method() const { return recovery_->method(); }
   /// The columns' values at time t in a state (u, v, a) of a system on this bridge, appended
   /// to `values`.
   void read(const CoupledSystem& system, double t, const Vector& u, const Vector& v, const Vector& a,
             std::vector<double>& values) const;
+  /// The same from the bridge already recovered at that state.
+  void read(const RecoveredBridge& bridge, std::vector<double>& values) const;
 
  private:
   struct Section {
@@ -46,14 +49,12 @@ class BridgeForces {
                   std::vector<double>& values) const;
 
   const Bridge& bridge_;
-  ForceRecovery recovery_;
+  std::shared_ptr<const ForceRecovery> recovery_;
   std::vector<SupportSite> sites_;
   std::vector<Section> sections_;
   std::vector<std::string> columns_;
   std::vector<double> self_weight_;
-  mutable std::vector<GirderLoad> loads_;  // scratch
-  mutable Vector f_;
-  mutable FullBridgeState state_;
+  mutable RecoveredBridge scratch_;
 };
 
 }  // namespace monovbi

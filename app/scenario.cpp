@@ -939,10 +939,10 @@ void read_output(KeyReader& keys, OutputSpec& output, const BridgeSpec& bridge) 
     }
     output.sections.push_back(section);
   });
-  if (auto method = keys.optional_string("output.force_recovery")) {
-    if (*method == "mode-acceleration") output.force_recovery = ForceRecoveryMethod::mode_acceleration;
-    else if (*method == "mode-displacement") output.force_recovery = ForceRecoveryMethod::mode_displacement;
-    else keys.fail("output.force_recovery", "must be \"mode-acceleration\" or \"mode-displacement\"");
+  if (auto method = keys.optional_string("output.recovery")) {
+    if (*method == "mode-acceleration") output.recovery = ForceRecoveryMethod::mode_acceleration;
+    else if (*method == "mode-displacement") output.recovery = ForceRecoveryMethod::mode_displacement;
+    else keys.fail("output.recovery", "must be \"mode-acceleration\" or \"mode-displacement\"");
   }
   output.rate = checked(keys, "output.rate", keys.number_or("output.rate", output.rate, "Hz"), positive,
                         "must be positive (Hz)");

@@ -111,9 +111,9 @@ struct OutputSpec {
   std::vector<SectionObservation> sections;
   /// The bearings' reactions and the pier bases' forces and moments as history columns.
   bool bridge_forces = false;
-  /// How a reduced bridge's forces are read (output.force_recovery): mode acceleration, exact
-  /// in statics, or the kept modes' displacements, for comparison.
-  ForceRecoveryMethod force_recovery = ForceRecoveryMethod::mode_acceleration;
+  /// How a reduced bridge's forces and sensor displacements are read (output.recovery):
+  /// mode acceleration, exact in statics, or the kept modes' displacements, for comparison.
+  ForceRecoveryMethod recovery = ForceRecoveryMethod::mode_acceleration;
 };
 
 /// [irregularity]: the surfaces' profiles (docs/irregularity.md).

@@ -218,12 +218,18 @@ Simulation::Simulation(const Scenario& scenario) : scenario_(scenario) {
   }
   system_ = std::make_unique<CoupledSystem>(bridge_, std::move(vehicle), scenario.rigid_bridge, irregularity_,
                                             reduced_);
+  // Mode acceleration where the bridge is reduced and loaded (on a rigid track it carries nothing).
+  const bool accelerate = reduced_ && !scenario.rigid_bridge &&
+                          scenario.output.recovery == ForceRecoveryMethod::mode_acceleration;
+  recovery_ = std::make_shared<const ForceRecovery>(
+      *bridge_, reduced_.get(), accelerate ? ForceRecoveryMethod::mode_acceleration : ForceRecoveryMethod::mode_displacement);
   add_probes();
+  recovered_probes_ = std::any_of(probes_.begin(), probes_.end(),
+                                  [](const Probe& probe) { return probe.source == Probe::Source::recovered; });
   add_force_sums();
   if (scenario.output.bridge_forces || !scenario.output.sections.empty())
-    bridge_forces_ = std::make_unique<const BridgeForces>(*bridge_, reduced_.get(), reported_spans_,
-                                                          scenario.output.bridge_forces, scenario.output.sections,
-                                                          scenario.output.force_recovery);
+    bridge_forces_ = std::make_unique<const BridgeForces>(*bridge_, recovery_, reported_spans_,
+                                                          scenario.output.bridge_forces, scenario.output.sections);
 }
 
 double Simulation::Probe::read(const Vector& u, const Vector& v, const Vector& a) const {
@@ -231,7 +237,8 @@ double Simulation::Probe::read(const Vector& u, const Vector& v, const Vector& a
   switch (source) {
     case Source::bridge_axis: return axis.apply(x);
     case Source::unknown: return x[unknown];
-    case Source::combination: {
+    case Source::combination:
+    case Source::recovered: {
       double sum = 0.0;
       for (auto [i, w] : weights) sum += w * x[i];
       return sum;
@@ -241,10 +248,17 @@ double Simulation::Probe::read(const Vector& u, const Vector& v, const Vector& a
   return 0.0;
 }
 
+double Simulation::Probe::read(const Vector& u, const Vector& v, const Vector& a, const RecoveredBridge* bridge) const {
+  if (source == Source::recovered && bridge) return axis.apply(bridge->displacement);
+  return read(u, v, a);
+}
+
 Simulation::Probe Simulation::axis_probe(std::string column, Probe::Quantity quantity, const AxisInterpolation& row) const {
   if (!reduced_) return {std::move(column), quantity, Probe::Source::bridge_axis, row};
-  // The recovered displacement B q read by the same row: a combination of the coordinates.
-  Probe probe{std::move(column), quantity, Probe::Source::combination};
+  // The coordinates' field B q read by the same row: a combination of the coordinates; a
+  // displacement from the mode-acceleration state instead, where it is recovered.
+  const bool recovered = quantity == Probe::Quantity::displacement && recovery_ && recovery_->corrects_displacements();
+  Probe probe{std::move(column), quantity, recovered ? Probe::Source::recovered : Probe::Source::combination, row};
   const SurfaceRow projected = reduced_->project(row);
   for (std::size_t j = 0; j < projected.size(); ++j) probe.weights.push_back({projected.unknown[j], projected.value[j]});
   return probe;
@@ -467,7 +481,11 @@ void Simulation::record(const CoupledSystem& system, double t, const Vector& u, 
                         RunResult& result) const {
   std::vector<double> row{t};
   row.reserve(result.history.columns.size());
-  for (const Probe& probe : probes_) row.push_back(probe.read(u, v, a));
+  // The bridge recovered once per row, for its sensors' displacements and its forces.
+  RecoveredBridge recovered;
+  const bool recover = recovered_probes_ || bridge_forces_;
+  if (recover) recovery_->recover(system, t, u, v, a, recovered);
+  for (const Probe& probe : probes_) row.push_back(probe.read(u, v, a, recover ? &recovered : nullptr));
   if (scenario_.vehicle.motion_given) {
     const MotionLaw& motion = system.vehicle().motion;
     row.insert(row.end(), {motion.station(t), motion.speed(t), motion.acceleration(t)});
@@ -484,7 +502,7 @@ void Simulation::record(const CoupledSystem& system, double t, const Vector& u, 
       row.push_back(total);
     }
   }
-  if (bridge_forces_) bridge_forces_->read(system, t, u, v, a, row);
+  if (bridge_forces_) bridge_forces_->read(recovered, row);
   result.history.rows.push_back(std::move(row));
 }
 

@@ -59,7 +59,9 @@ class Simulation {
   [[nodiscard]] const BridgeForces* bridge_forces() const { return bridge_forces_.get(); }
 
   /// The history's columns after t, and their values in one state (u, v, a): what run()
-  /// writes at each output time, without the tyre-force sums.
+  /// writes at each output time, without the tyre-force sums, and with a reduced bridge's
+  /// displacements read from its coordinates B q, where run() reads them from the
+  /// mode-acceleration state (output.recovery).
   [[nodiscard]] std::vector<std::string> probe_columns() const;
   [[nodiscard]] std::vector<double> read_probes(const Vector& u, const Vector& v, const Vector& a) const;
 
@@ -86,11 +88,15 @@ class Simulation {
   struct Probe {
     std::string column;
     enum class Quantity { displacement, velocity, acceleration } quantity;
-    enum class Source { bridge_axis, unknown, combination, none } source;
+    /// recovered: a finite-element row on the recovered bridge's displacement (mode
+    /// acceleration on a reduced bridge), read by record(); read() gives the kept modes' B q.
+    enum class Source { bridge_axis, unknown, combination, recovered, none } source;
     AxisInterpolation axis{};
     Index unknown = -1;
-    std::vector<std::pair<Index, double>> weights{};  // combination, system indices
+    std::vector<std::pair<Index, double>> weights{};  // combination (and recovered: B q), system indices
     [[nodiscard]] double read(const Vector& u, const Vector& v, const Vector& a) const;
+    /// The reading in a row: a recovered probe from `bridge`, the others as read().
+    [[nodiscard]] double read(const Vector& u, const Vector& v, const Vector& a, const RecoveredBridge* bridge) const;
   };
   void add_probes();
   void add_force_sums();
@@ -114,6 +120,9 @@ class Simulation {
     std::vector<std::pair<std::size_t, double>> terms;
   };
   std::vector<ForceSum> force_sums_;
+  /// The bridge's state for its forces and sensor displacements (null on a rigid track).
+  std::shared_ptr<const ForceRecovery> recovery_;
+  bool recovered_probes_ = false;  // a probe reads the recovered displacement
   std::unique_ptr<const BridgeForces> bridge_forces_;
   int reported_spans_ = 0;
 };

@@ -2,6 +2,8 @@
 
 #include <stdexcept>
 
+#include "model/coupled_system.hpp"
+
 namespace monovbi {
 
 ForceRecovery::ForceRecovery(const Bridge& bridge, const ReducedBridge* reduced, ForceRecoveryMethod method)
@@ -13,11 +15,21 @@ ForceRecovery::ForceRecovery(const Bridge& bridge, const ReducedBridge* reduced,
     throw std::runtime_error("the bridge's stiffness is singular: its forces cannot be recovered");
 }
 
+void ForceRecovery::recover(const CoupledSystem& system, double t, const Vector& u, const Vector& v, const Vector& a,
+                            RecoveredBridge& out) const {
+  system.girder_loads(t, u, v, out.loads);
+  out.f_full.setZero(bridge_.full_dofs());
+  for (const GirderLoad& load : out.loads)
+    bridge_.add_nodal_load(load.station, load.point, load.along, load.turning, out.f_full);
+  recover(u, v, a, out.f_full, out.state, &out.displacement);
+}
+
 void ForceRecovery::recover(const Vector& u, const Vector& v, const Vector& a, const Vector& f_full,
-                            FullBridgeState& state) const {
+                            FullBridgeState& state, Vector* unknowns) const {
   if (!reduced_) {
     const Index n = bridge_.unknowns();
     state.u = bridge_.expand(u.head(n)), state.v = bridge_.expand(v.head(n)), state.a = bridge_.expand(a.head(n));
+    if (unknowns) *unknowns = u.head(n);
     return;
   }
   const Index m = reduced_->unknowns();
@@ -33,6 +45,7 @@ void ForceRecovery::recover(const Vector& u, const Vector& v, const Vector& a, c
     displacement = B * u.head(m);
   }
   state.u = bridge_.expand(displacement), state.v = bridge_.expand(velocity), state.a = bridge_.expand(acceleration);
+  if (unknowns) *unknowns = std::move(displacement);
 }
 
 }  // namespace monovbi

@@ -112,8 +112,11 @@ void ReducedBridge::build_basis(const ReductionSpec& spec) {
     }
     correction.resize(n, static_cast<Index>(kept.size()));
     for (std::size_t c = 0; c < kept.size(); ++c) correction.col(static_cast<Index>(c)) = kept[c];
-    // Diagonalise K on the correction vectors (they are M-orthonormal and orthogonal to the
-    // modes in M and K), so that every coordinate is its own oscillator.
+  }
+  // Diagonalise K on the correction vectors (they are M-orthonormal and orthogonal to the
+  // modes in M and K), so that every coordinate is its own oscillator. None is left when the
+  // kept modes already span every load (a cutoff above the bridge's highest modes).
+  if (correction.cols() > 0) {
     const Eigen::MatrixXd k_small = correction.transpose() * (K * correction);
     const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(0.5 * (k_small + k_small.transpose()));
     correction = correction * eigen.eigenvectors();

@@ -169,7 +169,7 @@ INSTANTIATE_TEST_SUITE_P(EveryModel, StaticEquilibrium, ::testing::ValuesIn(case
 // The check above is not vacuous: on the reduced bridge the kept modes' own displacements
 // (the mode-displacement reading) miss a bogie's load near a joint by a large share of it.
 TEST(StaticEquilibrium, ModeDisplacementReadingBreaksItNearTheJoints) {
-  const Simulation simulation = jiaoxin({"output.force_recovery=\"mode-displacement\""});
+  const Simulation simulation = jiaoxin({"output.recovery=\"mode-displacement\""});
   ASSERT_NE(simulation.system().reduced(), nullptr);
   const Balance balance = sweep_statics(simulation);
   EXPECT_GT(std::abs(balance.worst_bearings), 0.01 * vehicle_weight(simulation.scenario()));

@@ -127,7 +127,7 @@ TEST(Pictures, QuickLookAndVtkSeriesOfTheMainJob) {
   fs::create_directories(dir);
   const fs::path out = dir / "out", vtk = dir / "vtk";
   const auto o = monovbi::testing::run_cli(std::string("run ") + MONOVBI_SOURCE_DIR +
-                                               "/scenarios/jiaoxin.toml --set output.duration=0.5 --plot --vtk " +
+                                               "/scenarios/jiaoxin.toml --set output.duration=0.5 --set output.recovery=mode-displacement --plot --vtk " +
                                                vtk.string() + " --vtk-every 100 --vtk-scale 50 --out " + out.string(),
                                            dir);
   ASSERT_EQ(o.exit_code, 0) << o.err;
@@ -172,7 +172,9 @@ TEST(Pictures, QuickLookAndVtkSeriesOfTheMainJob) {
     // 3 spans of 21 girder points, 2 piers (base, top) with cap ends, 4 car boxes of 8.
     EXPECT_EQ(points, 3u * 21 + 2 * 4 + 4 * 8) << file;
     EXPECT_EQ(cells, 3u + 2 * 2 + 4) << file;
-    // Span 1's mid-span point (its 11th) moves vertically as history.csv's span1.mid.uz.
+    // Span 1's mid-span point (its 11th) moves vertically as history.csv's span1.mid.uz: both
+    // the coordinates' field B q here (the pictures draw it; by default the history reads the
+    // mode-acceleration displacement, a few 1e-8 m apart on this run).
     const double uz = history_value(out / "history.csv", "span1.mid.uz", t);
     EXPECT_NEAR(displacement[3 * 10 + 2], uz, 1e-7 * std::abs(uz) + 1e-15) << file;
   }

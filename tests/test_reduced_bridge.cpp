@@ -215,6 +215,16 @@ TEST(ReducedBridge, FrybaDynamicAmplificationWithinHalfPercent) {
   EXPECT_NEAR(-*std::min_element(uz.begin(), uz.end()) / static_deflection / fryba_daf(alpha), 1.0, 0.005);
 }
 
+// A cutoff above the bridge's highest mode keeps every mode; the correction vectors are then
+// all in the basis already and none is added (this used to crash).
+TEST(ReducedBridge, CutoffAboveEveryModeKeepsThemAllAndNoCorrection) {
+  const auto bridge = curved_bridge_on_piers(4);
+  const ReducedBridge reduced(bridge, {.modes_up_to = 1e6, .correction_points = 1});
+  EXPECT_EQ(reduced.unknowns(), bridge->unknowns());
+  EXPECT_EQ(reduced.kept_modes(), bridge->unknowns());
+  EXPECT_EQ(reduced.correction_vectors(), 0);
+}
+
 TEST(ReducedBridge, RefusesACutoffBelowTheLowestMode) {
   const auto bridge = curved_bridge_on_piers();
   EXPECT_THROW(ReducedBridge(bridge, {.modes_up_to = 0.5, .correction_points = 3}), ReductionError);

@@ -155,8 +155,8 @@ def main():
     parser.add_argument("--scenario", default="scenarios/jiaoxin.toml")
     parser.add_argument("--out", default=str(ROOT / "out" / "cutoff_grid"))
     parser.add_argument("--cutoffs", default="60,80,100,150", help="bridge.modes_up_to values, Hz")
-    parser.add_argument("--refine", default="", help="further cutoffs, Hz, run only on the cases that fail "
-                        "1 %% at every one of --cutoffs (one after the other until a case passes)")
+    parser.add_argument("--refine", default="", help="further cutoffs, Hz, run only on the cases that still "
+                        "fail 1 %% at the last of --cutoffs (one after the other, until a case passes)")
     parser.add_argument("--points", type=int, default=1, help="bridge.correction_points (the shipped 1)")
     parser.add_argument("--solver", default="newmark-staggered")
     parser.add_argument("--dt", type=float, default=5e-4)
@@ -215,17 +215,31 @@ def main():
         w.writeheader()
         for r in rows:
             w.writerow({k: (f"{r[k]:.9g}" if isinstance(r[k], float) else r[k]) for k in fields})
-    write_summary(args, cases, cutoffs + refine, rows, wall)
+    process = sum(r["process_s"] for r in results.values())
+    write_summary(args, cases, cutoffs + refine, rows, wall, process)
     print(f"wrote {Path(args.out) / 'grid.csv'} and summary.md ({wall:.0f} s)", file=sys.stderr)
 
 
-def write_summary(args, cases, cutoffs, rows, wall):
+def stays_within(worst, cutoffs, tol=TOLERANCE):
+    """The lowest cutoff from which every higher one in the list is within tol too (None: none)."""
+    have = [f for f in cutoffs if f in worst]
+    for i, f in enumerate(have):
+        if all(worst[g] <= tol for g in have[i:]):
+            return f
+    return None
+
+
+def write_summary(args, cases, cutoffs, rows, wall, process):
+    top = max(cutoffs)
+    peak = {(r["case"], r["cutoff_hz"], r["column"]): r for r in rows}
     lines = [f"# Reduced against finite-element bridge: {len(cases)} cases",
              "",
              f"scenarios/jiaoxin.toml, {args.solver} dt = {args.dt:g} s on both models, correction_points = "
-             f"{args.points}; relative error of each peak |value| = (reduced - fe)/fe over the columns "
-             f"span1-3.mid.az/ay/uz/uy and car1-4.az/ay. Grid wall time {wall:.0f} s on {args.jobs} jobs "
-             "(reused runs not counted).", "",
+             f"{args.points}{''.join(' --set ' + s for s in args.set)}; relative error of each peak |value| = "
+             "(reduced - fe)/fe over the columns span1-3.mid.az/ay/uz/uy and car1-4.az/ay. This call's wall time "
+             f"{wall:.0f} s on {args.jobs} jobs (runs reused from an earlier call not counted); the runs' own "
+             f"process times add up to {process:.0f} s. Wall ratio: summary.json solver.wall_s, reduced/fe, "
+             "median over the cases.", "",
              "## Worst |rel_error| per cutoff", "",
              "| cutoff Hz | cases | worst | case | column | cases within 1 % | " + " | ".join(KINDS)
              + " | median wall ratio reduced/fe |",
@@ -245,9 +259,30 @@ def write_summary(args, cases, cutoffs, rows, wall):
         ratios = {r["case"]: r["reduced_wall_s"] / r["fe_wall_s"] for r in sel}
         lines.append(f"| {cutoff:g} | {len(ids)} | {fmt(w['rel_error'])} | {w['case']} | {w['column']} | "
                      f"{ok}/{len(ids)} | " + " | ".join(per_kind) + f" | {np.median(list(ratios.values())):.3f} |")
+    lines += ["", f"## Truncation alone: (reduced at the cutoff - reduced at {top:g} Hz)/fe", "",
+              f"The highest cutoff of the list ({top:g} Hz) as the reference: where it keeps every mode of the "
+              "model (summary.json coordinates = the free unknowns, correction vectors dropped as already in "
+              "the basis), its difference from the finite-element run is the smooth contact kinematics' alone "
+              "(docs/theory.md, Reduced bridge), and this table is the cutoff's share.", "",
+              "| cutoff Hz | worst | case | column | " + " | ".join(KINDS) + " |", "|---" * (4 + len(KINDS)) + "|"]
+    for cutoff in cutoffs:
+        if cutoff == top:
+            continue
+        sel = [(abs(r["reduced_peak"] - peak[(r["case"], top, r["column"])]["reduced_peak"]) / r["fe_peak"], r)
+               for r in rows if r["cutoff_hz"] == cutoff and (r["case"], top, r["column"]) in peak]
+        if not sel:
+            continue
+        e, w = max(sel, key=lambda x: x[0])
+        per_kind = []
+        for k in KINDS:
+            ke, kr = max(((x, r) for x, r in sel if r["kind"] == k), key=lambda x: x[0])
+            per_kind.append(f"{100 * ke:.4f} % ({kr['case']} {kr['column']})")
+        lines.append(f"| {cutoff:g} | {100 * e:.4f} % | {w['case']} | {w['column']} | " + " | ".join(per_kind) + " |")
     lines += ["", "## Lowest cutoff with every column within 1 % (per case)", "",
-              "| case | speed km/h | R m | irregularity | seed | v/1 m Hz | needed cutoff Hz | worst at each cutoff |",
-              "|---|---|---|---|---|---|---|---|"]
+              "first: the lowest cutoff of the list within 1 %; stays: the lowest from which every higher one is "
+              "within 1 % too.", "",
+              "| case | speed km/h | R m | irregularity | seed | v/1 m Hz | first | stays | worst at each cutoff |",
+              "|---|---|---|---|---|---|---|---|---|"]
     for c in cases:
         cid = case_id(c)
         worst = {}
@@ -255,9 +290,11 @@ def write_summary(args, cases, cutoffs, rows, wall):
             sel = [r for r in rows if r["case"] == cid and r["cutoff_hz"] == cutoff]
             if sel:
                 worst[cutoff] = max(abs(r["rel_error"]) for r in sel)
-        needed = next((f for f in cutoffs if f in worst and worst[f] <= TOLERANCE), None)
+        first = next((f for f in cutoffs if f in worst and worst[f] <= TOLERANCE), None)
+        stays = stays_within(worst, cutoffs)
+        name = lambda f: f"> {max(worst):g}" if f is None else f"{f:g}"
         lines.append(f"| {cid} | {c['speed_kmh']:g} | {c['radius_m']:g} | {c['irregularity']} | {c['seed']} | "
-                     f"{c['speed_kmh'] / 3.6:.2f} | {'> ' + format(max(worst), 'g') if needed is None else format(needed, 'g')} | "
+                     f"{c['speed_kmh'] / 3.6:.2f} | {name(first)} | {name(stays)} | "
                      + ", ".join(f"{f:g}: {100 * e:.3f} %" for f, e in worst.items()) + " |")
     (Path(args.out) / "summary.md").write_text("\n".join(lines) + "\n")
 
