@@ -16,8 +16,9 @@ namespace monovbi {
 
 struct ReductionSpec {
   /// Hz: the natural modes kept are those at or below this frequency (piers and cap beams
-  /// included).
-  double modes_up_to = 60.0;
+  /// included). 100 Hz: the lowest cutoff that holds the peaks within 1 % of the
+  /// finite-element bridge over the paper's range (docs/validation.md, "The cutoff").
+  double modes_up_to = 100.0;
   /// Stations per span, equally spaced inside it, at which unit vertical, lateral and
   /// torsional loads give the static correction vectors (0: modes only).
   int correction_points = 3;

@@ -173,7 +173,7 @@ TEST(ErrorEstimate, ReductionShareIsTheDifferenceFromTheFiniteElementBridge) {
   const auto estimate = estimate_errors(reduced, summary, 2, nullptr);
   ASSERT_TRUE(estimate.contains("reduction"));
   const auto& share = estimate["reduction"];
-  EXPECT_EQ(share["modes_up_to_hz"].get<double>(), 60.0);
+  EXPECT_EQ(share["modes_up_to_hz"].get<double>(), reduced.scenario().reduction->modes_up_to);
   int compared = 0;
   for (const char* group : {"bridge", "vehicles"})
     for (const auto& [probe, keys] : summary[group].items())
