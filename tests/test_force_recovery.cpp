@@ -7,6 +7,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -21,20 +22,24 @@
 namespace monovbi {
 namespace {
 
-/// scenarios/jiaoxin.toml with its [vehicle] table replaced by `vehicle` (TOML), in a file of
-/// its own; the shipped file itself when `vehicle` is empty.
-std::string jiaoxin_with(const std::string& vehicle) {
+/// scenarios/jiaoxin.toml with its [vehicle] table replaced by `vehicle` (TOML; kept when
+/// empty) and `extra` appended, in a file of its own; the shipped file itself when both are empty.
+std::string jiaoxin_with(const std::string& vehicle, const std::string& extra = "") {
   const std::string shipped = testing::scenario_path("jiaoxin.toml");
-  if (vehicle.empty()) return shipped;
+  if (vehicle.empty() && extra.empty()) return shipped;
   std::ifstream in(shipped);
   std::ostringstream out;
   bool in_vehicle = false;
   for (std::string line; std::getline(in, line);) {
-    if (line.starts_with("[")) in_vehicle = line.starts_with("[vehicle]") || line.starts_with("[vehicle.");
-    if (line.starts_with("[vehicle]")) out << vehicle << "\n";
+    if (line.starts_with("["))
+      in_vehicle = !vehicle.empty() && (line.starts_with("[vehicle]") || line.starts_with("[vehicle."));
+    if (in_vehicle && line.starts_with("[vehicle]")) out << vehicle << "\n";
     if (!in_vehicle) out << line << "\n";
   }
-  const auto path = std::filesystem::path(::testing::TempDir()) / "jiaoxin-mass.toml";
+  out << extra << "\n";
+  // A name of its own per content: ctest runs the tests of this file in parallel.
+  const auto path = std::filesystem::path(::testing::TempDir()) /
+                    fmt::format("jiaoxin-{:016x}.toml", std::hash<std::string>{}(out.str()));
   std::ofstream(path) << out.str();
   return path.string();
 }
@@ -47,11 +52,18 @@ mass = 5750.0
 stiffness = 1.595e6
 damping = 0.0)";
 
-Simulation jiaoxin(const std::vector<std::string>& sets, const std::string& vehicle = "") {
+Simulation jiaoxin(const std::vector<std::string>& sets, const std::string& vehicle = "", const std::string& extra = "") {
   std::vector<Override> overrides{parse_override("output.bridge_forces=true")};
   for (const auto& set : sets) overrides.push_back(parse_override(set));
-  return Simulation(load_scenario(jiaoxin_with(vehicle), overrides));
+  return Simulation(load_scenario(jiaoxin_with(vehicle, extra), overrides));
 }
+
+/// A section of span 2 at a quarter, reporting its moments only.
+const std::string kQuarterSection = R"([[output.sections]]
+name = "quarter"
+span = 2
+at = 0.25
+components = ["T", "My", "Mz"])";
 
 const std::vector<std::string> kStraight{"alignment.radius=1e12", "alignment.superelevation=0.0"};
 
@@ -186,7 +198,7 @@ struct MidSpan {
 MidSpan mass_at_mid_span(const std::string& model) {
   std::vector<std::string> sets{fmt::format("bridge.reduction=\"{}\"", model)};
   sets.insert(sets.end(), kStraight.begin(), kStraight.end());
-  const Simulation simulation = jiaoxin(sets, kMass);
+  const Simulation simulation = jiaoxin(sets, kMass, kQuarterSection);
   const CoupledSystem& system = simulation.system();
   const Bridge& bridge = system.bridge();
   const double t = 0.5 * (bridge.span_start(1) + bridge.span_start(2)) / system.vehicle().motion.speed(0.0);
@@ -236,6 +248,11 @@ TEST_P(MidSpanLoad, MomentIsTheClosedForm) {
   EXPECT_NEAR(value_of(m.columns, m.values, "span2.mid.Vz") - value_of(m.columns, m.self_weight, "span2.mid.Vz"),
               0.5 * m.load, 1e-6 * m.load);
   EXPECT_NEAR(value_of(m.columns, m.self_weight, "span2.mid.Vz"), 0.5 * w * h, 1e-6 * m.load);
+  // At a quarter span ([[output.sections]], its moments only): the mass's P·L/8 and the
+  // weight's w·(L/4)(3L/4)/2, exact at that node too.
+  const double quarter = m.load * L / 8 + w * 3 * L * L / 32;
+  EXPECT_NEAR(-value_of(m.columns, m.values, "quarter.My"), quarter, 1e-9 * quarter);
+  EXPECT_THROW(value_of(m.columns, m.values, "quarter.Vz"), std::out_of_range);  // not asked for
   // No axial force, torque or lateral bending under a centred vertical load on a straight span.
   for (const char* c : {"span2.mid.N", "span2.mid.T", "span2.mid.Mz", "span2.mid.Vy"})
     EXPECT_NEAR(value_of(m.columns, m.values, c), 0.0, 1e-6 * expected) << c;
