@@ -29,7 +29,6 @@ class BridgeForces {
   [[nodiscard]] const std::vector<std::string>& columns() const { return columns_; }
   /// The same columns under the structure's own weight alone (static).
   [[nodiscard]] const std::vector<double>& self_weight() const { return self_weight_; }
-  [[nodiscard]] ForceRecoveryMethod method() const { return recovery_->method(); }
   /// The columns' values at time t in a state (u, v, a) of a system on this bridge, appended
   /// to `values`.
   void read(const CoupledSystem& system, double t, const Vector& u, const Vector& v, const Vector& a,

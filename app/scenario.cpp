@@ -13,6 +13,7 @@
 #include <map>
 #include <set>
 #include <sstream>
+#include <tuple>
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
@@ -802,6 +803,17 @@ class PointEntry {
   [[nodiscard]] std::optional<std::string> text(const char* key) const { return table_[key].value<std::string>(); }
   [[nodiscard]] const toml::array* array(const char* key) const { return table_[key].as_array(); }
 
+  /// The girder station of the entry: `span` (1-based, of `spans`) and `at` (a fraction of
+  /// it); `why` is added to each error.
+  std::pair<int, double> girder_station(std::size_t spans, const std::string& why) const {
+    const auto span = integer("span");
+    if (!span || *span < 1 || *span > static_cast<std::int64_t>(spans))
+      fail_named(fmt::format("span must be an integer from 1 to {}{}", spans, why));
+    const auto at = number("at");
+    if (!at || !(*at >= 0.0 && *at <= 1.0)) fail_named("at must be a fraction of the span in [0, 1]" + why);
+    return {static_cast<int>(*span), *at};
+  }
+
   /// The coordinate `axis` (m) where it is given: a finite number, within ±limit if one is set.
   [[nodiscard]] std::optional<double> coordinate(const char* axis, std::optional<double> limit = {}) const {
     if (!table_.contains(axis)) return std::nullopt;
@@ -836,12 +848,7 @@ void read_output(KeyReader& keys, OutputSpec& output, const BridgeSpec& bridge) 
   read_point_entries(keys, "output.points", {"name", "span", "at", "y", "z", "direction"}, [&](PointEntry& entry) {
     ObservationPoint point;
     point.name = entry.name(&names);
-    const auto span = entry.integer("span");
-    if (!span || *span < 1 || *span > static_cast<std::int64_t>(bridge.spans.size()))
-      entry.fail_named(fmt::format("span must be an integer from 1 to {}", bridge.spans.size()));
-    const auto at = entry.number("at");
-    if (!at || !(*at >= 0.0 && *at <= 1.0)) entry.fail_named("at must be a fraction of the span in [0, 1]");
-    point.span = static_cast<int>(*span), point.at = *at;
+    std::tie(point.span, point.at) = entry.girder_station(bridge.spans.size(), "");
     // The offset lies on or inside the girder's outline (a rectangle around the centroid).
     const auto offset = [&](const char* axis, double half, const char* extent) {
       const auto value = entry.coordinate(axis);
@@ -914,13 +921,7 @@ void read_output(KeyReader& keys, OutputSpec& output, const BridgeSpec& bridge) 
   read_point_entries(keys, "output.sections", {"name", "span", "at", "components"}, [&](PointEntry& entry) {
     SectionObservation section;
     section.name = entry.name(&names);
-    const auto span = entry.integer("span");
-    if (!span || *span < 1 || *span > static_cast<std::int64_t>(bridge.spans.size()))
-      entry.fail_named(fmt::format("span must be an integer from 1 to {} (a section of the girder)", bridge.spans.size()));
-    const auto at = entry.number("at");
-    if (!at || !(*at >= 0.0 && *at <= 1.0))
-      entry.fail_named("at must be a fraction of the span in [0, 1] (a section of the girder)");
-    section.span = static_cast<int>(*span), section.at = *at;
+    std::tie(section.span, section.at) = entry.girder_station(bridge.spans.size(), " (a section of the girder)");
     if (entry.contains("components")) {
       const toml::array* components = entry.array("components");
       const std::string allowed = fmt::format("\"{}\"", fmt::join(kSectionComponentNames, "\", \""));

@@ -7,8 +7,8 @@
 namespace monovbi {
 
 ForceRecovery::ForceRecovery(const Bridge& bridge, const ReducedBridge* reduced, ForceRecoveryMethod method)
-    : bridge_(bridge), reduced_(reduced), method_(method) {
-  if (!reduced_ || method_ != ForceRecoveryMethod::mode_acceleration) return;
+    : bridge_(bridge), reduced_(reduced) {
+  if (!reduced_ || method != ForceRecoveryMethod::mode_acceleration) return;
   // K does not change during a run: one factorization, then one sparse solve per state.
   stiffness_ = std::make_unique<Eigen::SimplicialLDLT<SparseMatrix>>(bridge_.stiffness());
   if (stiffness_->info() != Eigen::Success)

@@ -40,7 +40,6 @@ class ForceRecovery {
   /// stiffness is factored here once, for mode acceleration on a reduced bridge.
   ForceRecovery(const Bridge& bridge, const ReducedBridge* reduced, ForceRecoveryMethod method);
 
-  [[nodiscard]] ForceRecoveryMethod method() const { return method_; }
   /// The bridge's state from the system's bridge unknowns (u, v, a: their first
   /// Bridge::unknowns() or ReducedBridge::unknowns() entries) under the loads f_full on the
   /// full DOFs that the system's bridge carries besides its weight; `unknowns`, when set,
@@ -58,7 +57,6 @@ class ForceRecovery {
  private:
   const Bridge& bridge_;
   const ReducedBridge* reduced_;
-  ForceRecoveryMethod method_;
   std::unique_ptr<Eigen::SimplicialLDLT<SparseMatrix>> stiffness_;  // mode acceleration on a reduced bridge
 };
 
