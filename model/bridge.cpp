@@ -389,7 +389,8 @@ void Bridge::local_reading(int e, double xi, const SectionPoint& point, NodalRea
 
   // Weights on the element-frame DOFs of d·(u + θ × r) with r = (0, r_y, r_z):
   // d_x (u − v' r_y − w' r_z) + d_y (v − θx r_z) + d_z (w + θx r_y), with v' = θz, w' = −θy.
-  Eigen::Matrix<double, 12, 1> value = Eigen::Matrix<double, 12, 1>::Zero(), slope = value;
+  Eigen::Matrix<double, 12, 1>&value = reading.value, &slope = reading.slope;  // written in place: a hot path
+  value.setZero(), slope.setZero();
   const double dx = point.direction_x, dy = point.direction_y, dz = point.direction_z;
   const double twist = dz * point.offset_y - dy * point.offset_z;
   const double lateral_bend = -dx * point.offset_y, vertical_bend = -dx * point.offset_z;  // on v', w'
@@ -418,7 +419,6 @@ void Bridge::local_reading(int e, double xi, const SectionPoint& point, NodalRea
   // set of unknowns (the tangent's pattern) depends only on the element.
   const bool lateral_used = dy != 0.0 || lateral_bend != 0.0, vertical_used = dz != 0.0 || vertical_bend != 0.0;
   reading.used = {dx != 0.0, lateral_used, vertical_used, twist != 0.0, vertical_used, lateral_used};
-  reading.value = value, reading.slope = slope;
 }
 
 AxisInterpolation Bridge::interpolate(double s, const SectionPoint& point) const {
