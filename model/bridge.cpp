@@ -140,7 +140,10 @@ void Bridge::build_girder(const BridgeSpec& spec) {
     for (int e = 0; e < elements_per_span_; ++e) {
       const int a = girder_node(span, e);
       const Eigen::Vector3d up = nodes_[a].frame.row(2).transpose() + nodes_[a + 1].frame.row(2).transpose();
-      add_element(a, a + 1, &girder_section_, up, span_start_[span] + e * h, h);
+      Element& element = elements_[add_element(a, a + 1, &girder_section_, up, span_start_[span] + e * h, h)];
+      // N_a N_bᵀ: the second node's frame components in the first's.
+      const Eigen::AngleAxisd turn(nodes_[a].frame * nodes_[a + 1].frame.transpose());
+      element.turn_axis = turn.axis(), element.turn_angle = turn.angle();
     }
   }
   girder_elements_ = static_cast<int>(elements_.size());
@@ -353,15 +356,29 @@ AxisInterpolation Bridge::interpolate(double s, AxisDirection direction) const {
 }
 
 SectionPoint Bridge::axis_point(double s, AxisDirection direction) const {
-  const int e = element_at(s);
-  if (e < 0) return {};
-  const Eigen::Matrix3d& frame = elements_[e].frame;
-  // Up, or level lateral (to the left of the chord): both normal to a chord without grade.
+  if (element_at(s) < 0) return {};
+  const Eigen::Matrix3d frame = alignment_->at(s).frame;
+  // Up, or level lateral (to the left of the tangent): both normal to a track without grade.
   const Eigen::Vector3d up = Eigen::Vector3d::UnitZ();
   const Eigen::Vector3d global =
       direction == AxisDirection::vertical ? up : up.cross(frame.row(0).transpose()).normalized();
   const Eigen::Vector3d local = frame * global;
   return SectionPoint{0.0, 0.0, local.y(), local.z()};
+}
+
+Bridge::SectionToElement Bridge::section_to_element(const Element& element, double xi,
+                                                    const Eigen::Vector3d& section) {
+  if (element.turn_angle == 0.0) return {element.to_local[0] * section, Eigen::Vector3d::Zero()};
+  // Rodrigues: the frame at ξ is the first node's turned by φ = ξ·angle about the axis, so
+  // a vector fixed in it has, in the first node's frame, Q(φ)·v, and d/ds = Q·(ω × v) with
+  // ω = axis·angle/length.
+  const Eigen::Vector3d& a = element.turn_axis;
+  const double phi = xi * element.turn_angle, c = std::cos(phi), sn = std::sin(phi);
+  const auto turned = [&](const Eigen::Vector3d& v) -> Eigen::Vector3d {
+    return c * v + sn * a.cross(v) + (1 - c) * a.dot(v) * a;
+  };
+  const Eigen::Vector3d rate = (element.turn_angle / element.length) * a.cross(section);
+  return {element.to_local[0] * turned(section), element.to_local[0] * turned(rate)};
 }
 
 Bridge::NodalReading Bridge::nodal_reading(double s, const SectionPoint& point) const {
@@ -385,40 +402,64 @@ void Bridge::local_reading(int e, double xi, const SectionPoint& point, NodalRea
   const Element& element = elements_[e];
   reading.element = e;
   const HermiteShape shape = hermite_shape(xi, element.chord);
+  const std::array<double, 4> curvature = hermite_curvature(xi, element.chord);
   const double to_station = element.chord / element.length;  // d(chord coordinate)/ds
 
-  // Weights on the element-frame DOFs of d·(u + θ × r) with r = (0, r_y, r_z):
-  // d_x (u − v' r_y − w' r_z) + d_y (v − θx r_z) + d_z (w + θx r_y), with v' = θz, w' = −θy.
+  // The point's direction d and offset r, turned from the section frame into the chord's: a
+  // tyre pushes along the curve's normal and acts on the curved section, wherever it stands
+  // on the element. The reading is d·(u + θ × r), with v' = θz, w' = −θy:
+  //   d_x u + d_y v + d_z w + (d_y r_x − d_x r_y) v' + (d_z r_x − d_x r_z) w' + (d_z r_y − d_y r_z) θx,
+  // and its slope along the station holds d'·(u + θ × r) + d·(θ × r') as well: d and r turn
+  // with the curve.
+  const SectionToElement d = section_to_element(element, xi, {point.direction_x, point.direction_y, point.direction_z});
+  const SectionToElement r = section_to_element(element, xi, {0.0, point.offset_y, point.offset_z});
+  struct Weights {
+    double u, v, w, v_slope, w_slope, twist;
+  };
+  // The weights of d·(u + θ × r), the translations' only when `translations`.
+  const auto weights = [](const Eigen::Vector3d& dir, const Eigen::Vector3d& at, bool translations) {
+    const double t = translations ? 1.0 : 0.0;
+    return Weights{t * dir.x(),
+                   t * dir.y(),
+                   t * dir.z(),
+                   dir.y() * at.x() - dir.x() * at.y(),
+                   dir.z() * at.x() - dir.x() * at.z(),
+                   dir.z() * at.y() - dir.y() * at.z()};
+  };
+  const Weights on = weights(d.vector, r.vector, true);
+  const Weights rate_d = weights(d.rate, r.vector, true), rate_r = weights(d.vector, r.rate, false);
+  const Weights rate{rate_d.u,
+                     rate_d.v,
+                     rate_d.w,
+                     rate_d.v_slope + rate_r.v_slope,
+                     rate_d.w_slope + rate_r.w_slope,
+                     rate_d.twist + rate_r.twist};
+
   Eigen::Matrix<double, 12, 1>&value = reading.value, &slope = reading.slope;  // written in place: a hot path
   value.setZero(), slope.setZero();
-  const double dx = point.direction_x, dy = point.direction_y, dz = point.direction_z;
-  const double twist = dz * point.offset_y - dy * point.offset_z;
-  const double lateral_bend = -dx * point.offset_y, vertical_bend = -dx * point.offset_z;  // on v', w'
   const std::array<int, 4> lateral{kUy, kRz, 6 + kUy, 6 + kRz}, vertical{kUz, kRy, 6 + kUz, 6 + kRy};
   const std::array<double, 4> vertical_sign{1.0, -1.0, 1.0, -1.0};
   for (int k = 0; k < 4; ++k) {
-    value[lateral[k]] += dy * shape.value[k];
-    slope[lateral[k]] += dy * shape.slope[k] * to_station;
-    value[vertical[k]] += dz * vertical_sign[k] * shape.value[k];
-    slope[vertical[k]] += dz * vertical_sign[k] * shape.slope[k] * to_station;
+    const double N = shape.value[k], dN = shape.slope[k], ddN = curvature[k];
+    value[lateral[k]] += on.v * N + on.v_slope * dN;
+    slope[lateral[k]] += (on.v * dN + on.v_slope * ddN) * to_station + rate.v * N + rate.v_slope * dN;
+    value[vertical[k]] += vertical_sign[k] * (on.w * N + on.w_slope * dN);
+    slope[vertical[k]] +=
+        vertical_sign[k] * ((on.w * dN + on.w_slope * ddN) * to_station + rate.w * N + rate.w_slope * dN);
   }
-  if (dx != 0.0) {  // a sensor along the axis: the bending rotations times the lever arm
-    const std::array<double, 4> curvature = hermite_curvature(xi, element.chord);
-    for (int k = 0; k < 4; ++k) {
-      value[lateral[k]] += lateral_bend * shape.slope[k];
-      slope[lateral[k]] += lateral_bend * curvature[k] * to_station;
-      value[vertical[k]] += vertical_sign[k] * vertical_bend * shape.slope[k];
-      slope[vertical[k]] += vertical_sign[k] * vertical_bend * curvature[k] * to_station;
-    }
+  const std::array<double, 2> linear{1 - xi, xi}, linear_slope{-1 / element.length, 1 / element.length};
+  for (int end = 0; end < 2; ++end) {
+    value[6 * end + kRx] += on.twist * linear[end];
+    slope[6 * end + kRx] += on.twist * linear_slope[end] + rate.twist * linear[end];
+    value[6 * end + kUx] += on.u * linear[end];
+    slope[6 * end + kUx] += on.u * linear_slope[end] + rate.u * linear[end];
   }
-  value[kRx] += twist * (1 - xi), value[6 + kRx] += twist * xi;
-  slope[kRx] -= twist / element.length, slope[6 + kRx] += twist / element.length;
-  value[kUx] += dx * (1 - xi), value[6 + kUx] += dx * xi;
-  slope[kUx] -= dx / element.length, slope[6 + kUx] += dx / element.length;
   // A DOF takes part when its weight is not identically zero over the element, so that the
-  // set of unknowns (the tangent's pattern) depends only on the element.
-  const bool lateral_used = dy != 0.0 || lateral_bend != 0.0, vertical_used = dz != 0.0 || vertical_bend != 0.0;
-  reading.used = {dx != 0.0, lateral_used, vertical_used, twist != 0.0, vertical_used, lateral_used};
+  // set of unknowns (the tangent's pattern) depends only on the element: on a turning
+  // element every direction has every component somewhere along it.
+  if (element.turn_angle != 0.0) return reading.used.fill(true);
+  const bool lateral_used = on.v != 0.0 || on.v_slope != 0.0, vertical_used = on.w != 0.0 || on.w_slope != 0.0;
+  reading.used = {on.u != 0.0, lateral_used, vertical_used, on.twist != 0.0, vertical_used, lateral_used};
 }
 
 AxisInterpolation Bridge::interpolate(double s, const SectionPoint& point) const {
@@ -591,17 +632,26 @@ SectionForces Bridge::section_forces(int span, double at, const Vector& u_full, 
     node_moment -= load.along * reading.value.segment<3>(3) + load.turning * reading.slope.segment<3>(3);
     if (xi_load > xi + 1e-9) continue;  // a load at the section (to round-off) is behind it
     // Behind the section: its resultant, from its virtual work on the element's rigid
-    // motions — a force along the direction at the point, a moment from the slope term.
-    const Eigen::Vector3d d{load.point.direction_x, load.point.direction_y, load.point.direction_z};
-    const Eigen::Vector3d at_point{xi_load * element.chord, load.point.offset_y, load.point.offset_z};
-    const Eigen::Vector3d turning_axis = Eigen::Vector3d::UnitX().cross(d) * (element.chord / element.length);
-    force += load.along * d;
-    moment += (at_point - section).cross(load.along * d) + load.turning * turning_axis;
+    // motions — a force along the direction at the point, a moment from the slope term
+    // (the slope of d·(t + ω × x) is d'·(t + ω × x) + d·(ω × x') along the station).
+    const SectionToElement d = section_to_element(
+        element, xi_load, {load.point.direction_x, load.point.direction_y, load.point.direction_z});
+    const Eigen::Vector3d at_point =
+        Eigen::Vector3d{xi_load * element.chord, 0.0, 0.0} +
+        section_to_element(element, xi_load, {0.0, load.point.offset_y, load.point.offset_z}).vector;
+    const Eigen::Vector3d turning_axis = Eigen::Vector3d::UnitX().cross(d.vector) * (element.chord / element.length);
+    const Eigen::Vector3d load_force = load.along * d.vector + load.turning * d.rate;
+    force += load_force;
+    moment += (at_point - section).cross(load_force) + load.turning * turning_axis;
   }
   force += node_force;
   moment += node_moment + (-section).cross(node_force);
-  // The part behind the section is in equilibrium under these and the section's forces.
-  return {-force, -moment};
+  // The part behind the section is in equilibrium under these and the section's forces,
+  // given in the section frame (the element's turned back by the curve at the section).
+  Eigen::Matrix3d section_axes;  // columns: the section frame's axes in the element's
+  for (int i = 0; i < 3; ++i)
+    section_axes.col(i) = section_to_element(element, xi, Eigen::Vector3d::Unit(i)).vector;
+  return {-(section_axes.transpose() * force), -(section_axes.transpose() * moment)};
 }
 
 Eigen::Vector3d Bridge::resultant(const Vector& f_full) const {

@@ -69,13 +69,17 @@ struct BridgeSpec {
 };
 
 /// A point rigidly attached to the girder's cross-section, and a direction, both in the
-/// section frame (y lateral, z up, canted with the track): the offset of
-/// a running or guide surface from the centroid, and the direction in which a tyre pushes.
+/// section frame at the point's station — the track's frame there (x along the tangent,
+/// y lateral, z up, canted with the track), normal to the curved axis: the offset of a
+/// running or guide surface from the centroid, and the direction in which a tyre pushes.
+/// A straight element of a curved girder reads it turned into its own chord frame, so that a
+/// tyre pushes along the curve's normal wherever it stands on the element, not along the
+/// chord's.
 struct SectionPoint {
   double offset_y = 0.0, offset_z = 0.0;        ///< m, from the centroid
   double direction_y = 0.0, direction_z = 1.0;  ///< unit vector (with direction_x)
-  /// Along the element's axis: a sensor's longitudinal reading (the contacts' directions
-  /// lie in the section's plane).
+  /// Along the tangent: a sensor's longitudinal reading, a braking tyre's force (the other
+  /// contacts' directions lie in the section's plane).
   double direction_x = 0.0;
 };
 
@@ -125,8 +129,9 @@ struct GirderLoad {
   double along, turning;  // N, N·m
 };
 
-/// The stress resultants at a girder section, in the section's frame (x along the axis in
-/// travel direction, y lateral to the left, z up, canted with the track): what the girder
+/// The stress resultants at a girder section, in the section's frame (the track's frame at
+/// its station: x along the tangent in travel direction, y lateral to the left, z up, canted
+/// with the track): what the girder
 /// ahead of the section exerts on the girder behind it, about the section's centroid —
 /// force (N, V_y, V_z), N; moment (T, M_y, M_z), N·m. N is positive in tension; a sagging
 /// span has M_y < 0 (M_y = ∫ z σ dA, M_z = −∫ y σ dA).
@@ -195,7 +200,7 @@ class Bridge {
   [[nodiscard]] AxisInterpolation interpolate(double s, AxisDirection direction) const;
   /// A section point's displacement at station s along its direction (section frame).
   [[nodiscard]] AxisInterpolation interpolate(double s, const SectionPoint& point) const;
-  /// The section point (the axis, with the element frame's components of the global
+  /// The section point (the axis, with the section frame's components of the global
   /// direction) that interpolate(s, direction) reads.
   [[nodiscard]] SectionPoint axis_point(double s, AxisDirection direction) const;
   [[nodiscard]] int elements_per_span() const { return elements_per_span_; }
@@ -273,7 +278,20 @@ class Bridge {
     double chord;           // m, straight distance between the nodes
     Eigen::Matrix3d frame;  // rows: element axis x, y, z
     std::array<Eigen::Matrix3d, 2> to_local;  // node frame → element frame, per end
+    // Girder: the track frame's turn from the first node to the second, about a fixed axis
+    // (first node's frame): the frame at ξ is the first node's turned by ξ·turn_angle.
+    // Exact on arcs and straights, O(h²κ') on a clothoid.
+    Eigen::Vector3d turn_axis = Eigen::Vector3d::UnitZ();
+    double turn_angle = 0.0;  // rad
   };
+  /// A section-frame vector (the track's frame at ξ ∈ [0, 1] of a girder element) in the
+  /// element's frame, and its rate along the station (1/m): what turning the frame with the
+  /// curve does to a direction fixed in it.
+  struct SectionToElement {
+    Eigen::Vector3d vector, rate;
+  };
+  [[nodiscard]] static SectionToElement section_to_element(const Element& element, double xi,
+                                                           const Eigen::Vector3d& section);
   /// A girder end tied to a pier top: which of its DOFs, to which node, at which offset.
   struct Tie {
     int slave, master;

@@ -164,14 +164,34 @@ void ReducedBridge::build_splines() {
   Eigen::VectorXd first_slope(columns), last_slope(columns);
   for (int span = 0; span < bridge.span_count(); ++span) {
     const double h = (bridge.span_start(span + 1) - bridge.span_start(span)) / N;
+    // A channel is a component in the turning section frame, e·u with e = y or z, so its slope
+    // is e·u' + e'·u: the bending slope and, on a curve, (ω × e)·u, ω the frame's rotation per
+    // metre (on an arc κ·cos φ·ux for the lateral, −κ·sin φ·ux for the vertical channel).
+    std::array<Eigen::Vector3d, 2> turning{};  // ω in each end node's frame
+    for (int end = 0; end < 2; ++end) {
+      const AlignmentPoint p = bridge.alignment().at(bridge.span_start(span + end));
+      turning[end] = p.frame * p.frame_rotation_rate();
+    }
+    const auto end_slope = [&](Index j, int end, int bending_dof, double sign, const Eigen::Vector3d& e) {
+      const int node = end == 0 ? 0 : N;
+      const Eigen::Vector3d u{dof(j, span, node, 0), dof(j, span, node, 1), dof(j, span, node, 2)};
+      return sign * dof(j, span, node, bending_dof) + turning[end].cross(e).dot(u);
+    };
     for (int c = 0; c < kChannels; ++c)
       for (Index j = 0; j < m; ++j) {
         const Index col = c * m + j;
         for (int k = 0; k <= N; ++k) y(k, col) = dof(j, span, k, kChannelDof[c]);
-        // End slopes: v' = θz, w' = −θy at the end nodes; the twist's end elements' slopes.
+        // End slopes: v' = θz, w' = −θy at the end nodes, with the frame's turn; the twist's
+        // end elements' slopes.
         switch (c) {
-          case 0: first_slope[col] = dof(j, span, 0, 5), last_slope[col] = dof(j, span, N, 5); break;
-          case 1: first_slope[col] = -dof(j, span, 0, 4), last_slope[col] = -dof(j, span, N, 4); break;
+          case 0:
+            first_slope[col] = end_slope(j, 0, 5, 1.0, Eigen::Vector3d::UnitY());
+            last_slope[col] = end_slope(j, 1, 5, 1.0, Eigen::Vector3d::UnitY());
+            break;
+          case 1:
+            first_slope[col] = end_slope(j, 0, 4, -1.0, Eigen::Vector3d::UnitZ());
+            last_slope[col] = end_slope(j, 1, 4, -1.0, Eigen::Vector3d::UnitZ());
+            break;
           default:
             first_slope[col] = (y(1, col) - y(0, col)) / h, last_slope[col] = (y(N, col) - y(N - 1, col)) / h;
         }

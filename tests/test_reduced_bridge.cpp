@@ -3,6 +3,7 @@
 // the finite-element model and the published benchmarks.
 
 #include <cmath>
+#include <tuple>
 
 #include <Eigen/SparseCholesky>
 #include <fmt/format.h>
@@ -135,6 +136,39 @@ TEST(ReducedBridge, SurfaceRowsAreSmoothInsideASpan) {
   reduced.surface_row(-3.0, guide, row);
   EXPECT_EQ(static_cast<Index>(row.size()), m);
   EXPECT_EQ(Eigen::Map<const Vector>(row.value.data(), m).norm(), 0.0);
+}
+
+// At a span's ends the fields' slopes are the finite-element reading's: a channel is a
+// component in the section frame, which turns along the curve, so its slope holds the
+// frame's turn (ω × e)·u beside the bending slope — κ·cos φ·ux on the lateral channel, which
+// the girder's axial motion on its bearings makes matter (the pier–girder sway). The element
+// bends and stretches along its chord, which turns by δ = h/(2R) from the tangent at its
+// node, so the two slopes differ by up to δ·(|θ|·(1 + |r|) + |ε|) there (θ the node's
+// rotations, r the point's offset, ε the end element's axial strain).
+TEST(ReducedBridge, SurfaceSlopesAtTheSpanEndsAreTheFiniteElementReadings) {
+  const auto bridge = curved_bridge_on_piers();
+  const ReducedBridge reduced(bridge, {.modes_up_to = 60.0, .correction_points = 1});
+  const Index m = reduced.unknowns();
+  const double delta = 2.0 / (2 * 150.0);  // 2 m elements at R = 150 m
+  int turning_matters = 0;  // coordinates whose frame-turn term exceeds the bound
+  for (const SectionPoint& point : {bridge->side_surface(Side::left, 0.4), bridge->running_surface()})
+    for (auto [span, node, s] : {std::tuple{0, 0, 0.0}, std::tuple{1, 0, 20.0}, std::tuple{1, 10, 40.0 - 1e-12}}) {
+      SurfaceRow row;
+      reduced.surface_row(s, point, row);
+      const SurfaceRow full = reduced.project(bridge->interpolate(s, point));
+      const double arm = 1.0 + std::hypot(point.offset_y, point.offset_z);
+      for (Index j = 0; j < m; ++j) {
+        const Vector b = reduced.basis().col(j);
+        double rotations = 0.0;
+        for (int dof = 3; dof < 6; ++dof) rotations += std::abs(bridge->girder_dof(b, span, node, dof));
+        const int inside = node == 0 ? 1 : node - 1;
+        const double strain = std::abs(bridge->girder_dof(b, span, inside, 0) - bridge->girder_dof(b, span, node, 0)) / 2.0;
+        const double bound = delta * (rotations * arm + strain) + 1e-12;
+        EXPECT_NEAR(row.slope[j], full.slope[j], bound) << "station " << s << ", coordinate " << j;
+        turning_matters += std::abs(bridge->girder_dof(b, span, node, 0)) / 150.0 > 10 * bound;
+      }
+    }
+  EXPECT_GT(turning_matters, 0);  // the test sees the turn term: without it, it fails
 }
 
 /// The default train, one car, on the two-span curved bridge, reduced.

@@ -84,9 +84,8 @@ TEST(Sensors, DirectionsOnACantedCurveFollowTheConventions) {
   const Scenario scenario = load_scenario(testing::scenario_path("jiaoxin.toml"));
   const Bridge bridge(scenario.bridge);
   const double phi = std::atan(0.12);
-  // The element frame is canted about its chord, which turns from the tangent by half the
-  // angle the 1 m element subtends: the components differ from the tangent's at second order.
-  const double tol = std::pow(1.0 / (2 * 150.0), 2);
+  // In the track's frame at the station (canted by the 12 % superelevation), not the chord's.
+  const double tol = 1e-14;
   for (double s : {3.3, 10.0, 31.7}) {
     const SectionPoint up = sensor_reading(bridge, s, SensorDirection::vertical);
     const SectionPoint level = sensor_reading(bridge, s, SensorDirection::lateral);
