@@ -16,12 +16,13 @@ namespace monovbi {
 
 struct ReductionSpec {
   /// Hz: the natural modes kept are those at or below this frequency (piers and cap beams
-  /// included). 100 Hz: the lowest cutoff that holds the peaks within 1 % of the
-  /// finite-element bridge over the paper's range (docs/validation.md, "The cutoff").
-  double modes_up_to = 100.0;
+  /// included). 200 Hz with one correction station: the cheapest setting studied that
+  /// holds every peak within 1 % of the finite-element bridge over the paper's range
+  /// (docs/validation.md, "The cutoff over the paper's range").
+  double modes_up_to = 200.0;
   /// Stations per span, equally spaced inside it, at which unit vertical, lateral and
   /// torsional loads give the static correction vectors (0: modes only).
-  int correction_points = 3;
+  int correction_points = 1;
 };
 
 /// How forces are read off a reduced bridge (ForceRecovery, docs/theory.md §3, "Forces on a reduced bridge").

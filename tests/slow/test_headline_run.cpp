@@ -3,7 +3,7 @@
 //
 // The run is deterministic: a change that keeps the model and the scheme moves the peaks at
 // round-off (≈ 1e-12 relative between compilers and machines); the defaults' own error
-// against the tight-tolerance finite-element reference is 0.32 % on these four (docs/validation.md). The
+// against the tight-tolerance finite-element reference is at most 0.43 % on every acceleration (docs/validation.md). The
 // tolerance, 1e-6 relative, lies between the two: far above round-off, far below the
 // integrator's and the reduction's errors, so every change of the physics, the bridge model,
 // the irregularity or the default settings fails here.
@@ -24,10 +24,11 @@ namespace {
 
 TEST(HeadlineRun, MainJobPeaksArePinned) {
   const RunResult run = testing::run_scenario("jiaoxin.toml", {});
-  // Values of 2026-12-22, the reduced bridge's default cutoff raised from 60 to 100 Hz (the
-  // commit after be46a7e); within 0.32 % of the converged finite-element reference.
-  const double mid_span_vva = 0.40487774763283646, mid_span_lva = 0.1585843871556122;  // m/s², span 2
-  const double car_vva = 0.18996407105608673, car_lva = 0.024710162921361502;          // m/s², worst car
+  // Values of 2026-12-22: tyre loads along the curve's normal (commit cd5385c) and the
+  // reduced bridge's default cutoff raised from 100 to 200 Hz (the commit after it); within
+  // 0.43 % of the converged finite-element reference.
+  const double mid_span_vva = 0.4052293411, mid_span_lva = 0.1584812629;  // m/s², span 2
+  const double car_vva = 0.1897262042, car_lva = 0.02471237458;          // m/s², worst car
   constexpr double kTolerance = 1e-6;
   EXPECT_NEAR(run.history.max_abs("span2.mid.az") / mid_span_vva, 1.0, kTolerance);
   EXPECT_NEAR(run.history.max_abs("span2.mid.ay") / mid_span_lva, 1.0, kTolerance);
