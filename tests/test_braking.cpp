@@ -9,6 +9,7 @@
 
 #include <fmt/format.h>
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include "app/simulation.hpp"
 #include "model/monorail.hpp"
@@ -21,7 +22,8 @@ namespace {
 /// vehicle's speed keys, `extra` further TOML.
 std::filesystem::path write_scenario(const std::string& name, const std::string& motion, double duration,
                                      const std::string& extra = "") {
-  const auto dir = std::filesystem::path(::testing::TempDir()) / "braking";
+  // A folder per process: ctest runs this file's tests in parallel, each rewriting its files.
+  const auto dir = std::filesystem::path(::testing::TempDir()) / fmt::format("braking-{}", ::getpid());
   std::filesystem::create_directories(dir);
   // The speed table of the quasi-static cases: 2 m/s for 1 s, then braking at −0.2 m/s² to a
   // stop at t = 11 s.
