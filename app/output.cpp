@@ -1,6 +1,7 @@
 #include "app/output.hpp"
 
 #include "app/comfort_summary.hpp"
+#include "app/tyre_forces.hpp"
 
 #include <fstream>
 #include <limits>
@@ -185,8 +186,8 @@ void print_summary(std::ostream& out, const nlohmann::ordered_json& summary) {
   if (summary.contains("tyres")) {
     double lowest = std::numeric_limits<double>::infinity();
     std::string which;
-    for (const auto& [tyre, values] : summary["tyres"].items())  // radial forces; not the cornering ones
-      if (!tyre.ends_with(".lateral") && values["min_N"].get<double>() < lowest)
+    for (const auto& [tyre, values] : summary["tyres"].items())
+      if (tyre_force_of(tyre) == TyreForce::radial && values["min_N"].get<double>() < lowest)
         lowest = values["min_N"].get<double>(), which = tyre;
     fmt::print(out, "\nlowest radial tyre force {:.1f} kN ({}); all tyres in tyres.csv, minima in summary.json\n", lowest / 1e3,
                which);

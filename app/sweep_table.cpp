@@ -10,6 +10,8 @@
 #include <fmt/format.h>
 #include <fmt/ostream.h>
 
+#include "app/tyre_forces.hpp"
+
 namespace monovbi {
 
 namespace {
@@ -42,6 +44,20 @@ void set(std::vector<std::optional<double>>& cells, std::size_t index, double va
 
 /// Shortest text that reads back to the same double: identical files for identical results.
 std::string number_cell(const std::optional<double>& value) { return value ? fmt::format("{}", *value) : ""; }
+
+/// summary.json's tyres, one pair of columns per kind of force: tyres.radial_min_N, …
+void add_tyre_extremes(ColumnSet& metrics, SweepRow& row, const nlohmann::ordered_json& tyres) {
+  // Per kind, the extremes over every tyre (80 on a 4-car train; each tyre's own are in
+  // summary.json): a negative cornering force is no tyre unloading.
+  for (const TyreForce kind : {TyreForce::radial, TyreForce::lateral, TyreForce::longitudinal}) {
+    double lowest = std::numeric_limits<double>::infinity(), highest = -lowest;
+    for (const auto& [column, values] : tyres.items())
+      if (tyre_force_of(column) == kind)
+        lowest = std::min(lowest, values.value("min_N", lowest)), highest = std::max(highest, values.value("max_N", highest));
+    if (std::isfinite(lowest)) set(row.metrics, metrics.index(fmt::format("tyres.{}_min_N", to_string(kind))), lowest);
+    if (std::isfinite(highest)) set(row.metrics, metrics.index(fmt::format("tyres.{}_max_N", to_string(kind))), highest);
+  }
+}
 
 }  // namespace
 
@@ -76,12 +92,7 @@ void SweepTable::add_summary(SweepRow& row, const nlohmann::ordered_json& summar
         else set(row.counters, counters.index("solver." + name), value.get<double>());
       }
     } else if (section == "tyres") {
-      // 80 tyres on a 4-car train: the extremes over all of them (each tyre's in summary.json).
-      double lowest = std::numeric_limits<double>::infinity(), highest = -lowest;
-      for (const auto& [tyre, values] : content.items())
-        lowest = std::min(lowest, values.value("min_N", lowest)), highest = std::max(highest, values.value("max_N", highest));
-      if (std::isfinite(lowest)) set(row.metrics, metrics.index("tyres.min_N"), lowest);
-      if (std::isfinite(highest)) set(row.metrics, metrics.index("tyres.max_N"), highest);
+      add_tyre_extremes(metrics, row, content);
     } else if (content.is_object()) {
       walk(content, section == "bridge" || section == "vehicles" ? "" : section);
     }

@@ -11,8 +11,11 @@
 #include <sstream>
 #include <vector>
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
+
+#include "tests/support/tyre_extremes.hpp"
 
 namespace {
 
@@ -138,6 +141,22 @@ TEST(Cli, JiaoxinViaductWritesObservationPointsAndPierModes) {
   const Outcome modes = monovbi("modes " + scenario + " --count 12 --out " + out.string());
   ASSERT_EQ(modes.exit_code, 0) << modes.stderr_text;
   EXPECT_NE(modes.stdout_text.find("pier"), std::string::npos);
+  fs::remove_all(out);
+}
+
+// The lowest radial tyre force on stdout is the lowest of tyres.csv's radial columns, not a
+// braking or cornering force (signed, and lower on a braking car on the R = 150 m curve).
+TEST(Cli, LowestTyreForceIsARadialOne) {
+  const fs::path out = fresh_dir("braking-tyres");
+  const Outcome o = monovbi("run " + std::string(MONOVBI_SOURCE_DIR) + "/scenarios/jiaoxin-braking.toml"
+                            " --set vehicle.cars=1 --set vehicle.motion.start_station=-12.0 --set output.duration=0.05"
+                            " --set irregularity.vertical=none --set irregularity.lateral=none --out " + out.string());
+  ASSERT_EQ(o.exit_code, 0) << o.stderr_text;
+  const auto extremes = monovbi::testing::tyre_extremes(out / "tyres.csv");
+  ASSERT_LT(extremes.at("longitudinal").min, 0.0);
+  const std::string expected = fmt::format("lowest radial tyre force {:.1f} kN ({})", extremes.at("radial").min / 1e3,
+                                           extremes.at("radial").lowest);
+  EXPECT_NE(o.stdout_text.find(expected), std::string::npos) << expected << "\n" << o.stdout_text;
   fs::remove_all(out);
 }
 

@@ -5,6 +5,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -13,6 +14,8 @@
 
 #include "app/sweep.hpp"
 #include "app/sweep_table.hpp"
+#include "model/csv.hpp"
+#include "tests/support/tyre_extremes.hpp"
 
 namespace {
 
@@ -160,18 +163,23 @@ TEST(SweepTable, SummaryColumnsCarryTheirUnits) {
     "scenario": {"name": "x", "file": "x.toml", "duration_s": 0.9, "output_rate_hz": 1000},
     "bridge": {"span1.mid": {"uz_max": 0.0024, "az_max": 0.3}},
     "vehicles": {"car1": {"az_max": 0.15}},
-    "tyres": {"a": {"min_N": 1000.0, "max_N": 5000.0}, "b": {"min_N": 800.0, "max_N": 4000.0}},
+    "tyres": {"a": {"min_N": 1000.0, "max_N": 5000.0}, "b": {"min_N": 800.0, "max_N": 4000.0},
+              "b.lateral": {"min_N": -50.0, "max_N": 40.0}},
     "solver": {"name": "ida", "wall_s": 0.05, "steps": 120, "failures": 0},
     "units": {"uz_max": "m", "az_max": "m/s^2", "wall_s": "s"}})");
   SweepTable table;
   SweepRow row;
   table.add_summary(row, summary);
   EXPECT_EQ(table.metrics.names(), (std::vector<std::string>{"duration_s", "span1.mid.uz_max_m", "span1.mid.az_max_m_s2",
-                                                            "car1.az_max_m_s2", "tyres.min_N", "tyres.max_N"}));
+                                                            "car1.az_max_m_s2", "tyres.radial_min_N",
+                                                            "tyres.radial_max_N", "tyres.lateral_min_N",
+                                                            "tyres.lateral_max_N"}));
   EXPECT_EQ(table.counters.names(), (std::vector<std::string>{"solver.steps", "solver.failures"}));
   EXPECT_EQ(table.timings.names(), (std::vector<std::string>{"timing.solver_wall_s"}));
   EXPECT_EQ(*row.metrics[4], 800.0);
   EXPECT_EQ(*row.metrics[5], 5000.0);
+  EXPECT_EQ(*row.metrics[6], -50.0);
+  EXPECT_EQ(*row.metrics[7], 40.0);
   EXPECT_EQ(*row.counters[0], 120.0);
 }
 
@@ -206,7 +214,7 @@ TEST(SeedAggregate, GroupsCasesThatDifferOnlyInTheSeed) {
   SweepTable table;
   table.keys = {"vehicle.speed_kmh", kSeedKey};
   table.metrics.index("car1.az_max_m_s2");
-  table.metrics.index("tyres.min_N");
+  table.metrics.index("tyres.radial_min_N");
   table.rows = {{"0000", {"50", "1"}, kCaseOk, "", {0.1, 900.0}, {}, {}},
                 {"0001", {"50", "2"}, kCaseOk, "", {0.3, 700.0}, {}, {}},
                 {"0002", {"60", "1"}, kCaseOk, "", {0.5, 600.0}, {}, {}},
@@ -228,8 +236,8 @@ TEST(SeedAggregate, GroupsCasesThatDifferOnlyInTheSeed) {
   std::string header, first, second;
   std::getline(lines, header), std::getline(lines, first), std::getline(lines, second);
   EXPECT_EQ(header, "vehicle.speed_kmh,cases_ok,cases_failed,car1.az_max_m_s2.mean,car1.az_max_m_s2.std,"
-                    "car1.az_max_m_s2.min,car1.az_max_m_s2.max,tyres.min_N.mean,tyres.min_N.std,tyres.min_N.min,"
-                    "tyres.min_N.max");
+                    "car1.az_max_m_s2.min,car1.az_max_m_s2.max,tyres.radial_min_N.mean,tyres.radial_min_N.std,"
+                    "tyres.radial_min_N.min,tyres.radial_min_N.max");
   EXPECT_EQ(second, "60,1,1,0.5,,0.5,0.5,600,,600,600");  // one value: no standard deviation
 
   table.keys = {"vehicle.speed_kmh", "solver.name"};
@@ -323,6 +331,46 @@ solver.dt = 1e-3
   EXPECT_NE(failed.find("solver failure at t = "), std::string::npos) << failed;
   EXPECT_NE(ok.find(",ok,"), std::string::npos) << ok;
   EXPECT_FALSE(fs::exists(out / "cases" / "0000" / "summary.json"));
+}
+
+// sweep.csv's tyre columns keep the radial forces (compression positive: a low one is a tyre
+// unloading) apart from the running tyres' signed cornering and braking forces: a braking car
+// on the R = 150 m curve, whose signed forces go below its lowest radial one.
+TEST(SweepCommand, TyreColumnsAreTheCaseTyresExtremesPerKindOfForce) {
+  const fs::path dir = scratch("tyres");
+  std::ofstream(dir / "sweep.toml") << "scenario = \"" << MONOVBI_SOURCE_DIR << "/scenarios/jiaoxin-braking.toml\"\n"
+                                    << R"([set]
+vehicle.cars = 1
+vehicle.motion.start_station = -12.0
+output.duration = 0.05
+irregularity.vertical = "none"
+irregularity.lateral = "none"
+[grid]
+alignment.radius = [150.0]
+)";
+  const Outcome o = monovbi("sweep " + (dir / "sweep.toml").string() + " --out " + (dir / "out").string(), dir);
+  ASSERT_EQ(o.exit_code, 0) << o.stderr_text;
+  std::ifstream csv(dir / "out" / "sweep.csv");
+  std::string header, row;
+  std::getline(csv, header), std::getline(csv, row);
+  const std::vector<std::string> names = csv::split(header), cells = csv::split(row);
+  auto cell = [&](const std::string& name) {
+    const auto it = std::find(names.begin(), names.end(), name);
+    if (it == names.end()) {
+      ADD_FAILURE() << name << " not among sweep.csv's columns";
+      return std::nan("");
+    }
+    return std::stod(cells[static_cast<std::size_t>(it - names.begin())]);
+  };
+  const auto extremes = monovbi::testing::tyre_extremes(dir / "out" / "cases" / "0000" / "tyres.csv");
+  ASSERT_EQ(extremes.size(), 3u);
+  EXPECT_GT(extremes.at("radial").min, 0.0);
+  EXPECT_LT(extremes.at("lateral").min, 0.0);  // so a minimum over every column would not be the radial one
+  EXPECT_LT(extremes.at("longitudinal").min, 0.0);
+  for (const auto& [kind, e] : extremes) {  // tyres.csv holds 8 digits, summary.json's extremes all 17
+    EXPECT_NEAR(cell("tyres." + kind + "_min_N"), e.min, 1e-7 * std::abs(e.min)) << kind;
+    EXPECT_NEAR(cell("tyres." + kind + "_max_N"), e.max, 1e-7 * std::abs(e.max)) << kind;
+  }
 }
 
 }  // namespace
