@@ -35,6 +35,12 @@ def matching(history, pattern):
     return [(m.group(1), values) for name, values in history.items() if (m := regex.fullmatch(name))]
 
 
+def radial_tyre_columns(names):
+    """The tyres.csv columns of radial forces (compression positive), without the running tyres'
+    signed cornering (.lateral) and longitudinal (.longitudinal) forces."""
+    return [name for name in names if name != "t" and not name.endswith((".lateral", ".longitudinal"))]
+
+
 def plot_group(ax, t, series, ylabel, title):
     for label, values in series:
         ax.plot(t, values, lw=0.7, label=label)
@@ -67,8 +73,7 @@ def main():
     tyres_file = out / "tyres.csv"
     if tyres_file.exists():
         tyres = read_csv(tyres_file)
-        # The radial forces only (compression positive); the running tyres' cornering forces end in .lateral.
-        radial = [name for name in tyres if name != "t" and not name.endswith(".lateral")]
+        radial = radial_tyre_columns(tyres)
         forces = np.column_stack([tyres[name] for name in radial])
         lowest = forces.min(axis=1)
         k = int(lowest.argmin())
