@@ -238,8 +238,13 @@ void print_checks(std::ostream& out, const std::vector<QuantityCheck>& checks, c
     }
     fmt::print(out, "  verdict: {}\n", q.pass() ? "PASS" : "FAIL");
   }
-  const auto passed = std::count_if(checks.begin(), checks.end(), [](const QuantityCheck& q) { return q.pass(); });
-  fmt::print(out, "\n{} of {} quantities pass\n", passed, checks.size());
+  // Counted as validation.png counts them, by comparison (its rows), then by quantity.
+  std::size_t comparisons = 0, passed = 0;
+  for (const QuantityCheck& q : checks)
+    for (const Comparison& r : q.rows) comparisons += 1, passed += r.pass() ? 1 : 0;
+  const auto quantities = std::count_if(checks.begin(), checks.end(), [](const QuantityCheck& q) { return q.pass(); });
+  fmt::print(out, "\n{} of {} comparisons pass ({} of {} quantities pass all three)\n", passed, comparisons, quantities,
+             checks.size());
 }
 
 }  // namespace

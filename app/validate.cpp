@@ -254,9 +254,10 @@ void write_validation_csv(const std::filesystem::path& dir, const std::vector<Co
                "reference_error\n");
     for (const Comparison& r : rows) {
       const double error = r.simulated - r.reference;
-      fmt::print(out, "\"{}\",{},\"{}\",{},{:.10g},{:.10g},{:.6g},{:.6g},{:.6g},{},{}\n", r.case_name,
+      // No relative error against a reference of 0 (a history check's RMS error and shift): empty.
+      fmt::print(out, "\"{}\",{},\"{}\",{},{:.10g},{:.10g},{:.6g},{},{:.6g},{},{}\n", r.case_name,
                  r.speed_kmh ? fmt::format("{:.6g}", *r.speed_kmh) : "", r.quantity, r.unit, r.reference, r.simulated,
-                 error, r.reference != 0 ? error / std::abs(r.reference) : std::nan(""), r.tolerance,
+                 error, r.reference != 0 ? fmt::format("{:.6g}", error / std::abs(r.reference)) : "", r.tolerance,
                  r.pass() ? "PASS" : "FAIL", r.reference_error ? fmt::format("{:.6g}", *r.reference_error) : "");
     }
     if (!out.flush()) throw std::runtime_error("cannot write " + temporary.string());

@@ -1,10 +1,12 @@
 #!/usr/bin/python3
 """Plots DIR/validation.csv written by `monovbi validate` into DIR/validation.png.
 
-One row per comparison: the simulated value over the reference (measurement or closed
-form), with the tolerance band 1 ± tolerance/|reference| shaded; green passes, red fails.
-A row whose reference is 0 (a history check's normalised RMS error or time shift) is
-written as its value beside its tolerance.
+One row per comparison: the checked value over the reference, with the tolerance band
+1 ± tolerance/|reference| shaded; green passes, red fails. The checked value is the model's
+against a measurement or a closed form, or, in a history check (`--history`, the rows with a
+`reference_error`), another code's against the monovbi reference. A row whose reference is 0
+(a history check's normalised RMS error or time shift) is written as its value beside its
+tolerance. The title counts the comparisons that pass, as the command's last line does.
 
 Usage: /usr/bin/python3 scripts/plot_validation.py DIR
 """
@@ -20,10 +22,19 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 
-def main():
-    out = Path(sys.argv[1])
-    with open(out / "validation.csv") as f:
-        rows = list(csv.DictReader(f))
+def verdict(rows):
+    """'N of M comparisons pass', as `monovbi validate` prints it."""
+    return f"{sum(r['pass'] == 'PASS' for r in rows)} of {len(rows)} comparisons pass"
+
+
+def ratio_label(rows):
+    """What the dots are the ratio of."""
+    if rows and all(r["reference_error"] for r in rows):  # only a history check has the reference's own error
+        return "their history / monovbi reference (grey: tolerance band)"
+    return "simulated / reference (grey: tolerance band)"
+
+
+def plot(rows):
     n = len(rows)
     fig, ax = plt.subplots(figsize=(10, 0.9 + 0.32 * n))
     labels = []
@@ -43,10 +54,18 @@ def main():
         labels.append(f"{r['case']}: {r['quantity']}{speed}  [{r['pass']}]")
     ax.axvline(1.0, color="k", lw=0.8)
     ax.set_yticks(range(n - 1, -1, -1), labels, fontsize=8)
-    ax.set_xlabel("simulated / reference (grey: tolerance band)")
-    ax.set_title(f"monovbi validate: {sum(r['pass'] == 'PASS' for r in rows)} of {n} pass")
+    ax.set_xlabel(ratio_label(rows))
+    ax.set_title(f"monovbi validate: {verdict(rows)}")
     ax.grid(axis="x", alpha=0.3)
     fig.tight_layout()
+    return fig
+
+
+def main():
+    out = Path(sys.argv[1])
+    with open(out / "validation.csv") as f:
+        rows = list(csv.DictReader(f))
+    fig = plot(rows)
     temporary = out / "validation.partial.png"
     fig.savefig(temporary, dpi=110)
     os.replace(temporary, out / "validation.png")

@@ -1,8 +1,9 @@
-"""The plot scripts draw what the command reports: quicklook.png's lowest tyre force against
-`monovbi run`'s."""
+"""The plot scripts draw what the command reports: validation.png's count and axis against
+`monovbi validate`'s stdout, and quicklook.png's lowest tyre force against `monovbi run`'s."""
 
 import csv
 import importlib.util
+import re
 import sys
 import tempfile
 from pathlib import Path
@@ -28,6 +29,25 @@ def figure_of(module, folder):
 
 with tempfile.TemporaryDirectory() as tmp:
     tmp = Path(tmp)
+
+    # A history check: 2 quantities of 3 comparisons each. stdout and the PNG count the same.
+    out = tmp / "validate"
+    done = cli("validate", "--history", "validation/history/newmark_dt2ms.csv", "--scenario", "scenarios/yang-yau.toml",
+               "--reference-rtol", "1e-6", "--no-plot", "--out", out)
+    with open(out / "validation.csv") as f:
+        rows = list(csv.DictReader(f))
+    axes = figure_of(script("plot_validation"), out).axes[0]
+    counted = re.search(r"(\d+) of (\d+)", axes.get_title())
+    if not counted or f"{counted[1]} of {counted[2]} comparisons pass" not in done.stdout:
+        said = [line for line in done.stdout.splitlines() if " pass" in line]
+        failures.append(f"validation.png's title {axes.get_title()!r} is not stdout's count {said}")
+    if len(rows) != 6 or counted and int(counted[2]) != len(rows):
+        failures.append(f"{len(rows)} rows in validation.csv, title {axes.get_title()!r}")
+    if "simulated" in axes.get_xlabel() or "their" not in axes.get_xlabel():
+        failures.append(f"a history check's x label: {axes.get_xlabel()!r}")
+    for r in rows:  # a relative error against a reference of 0 is undefined: empty, not nan
+        if "nan" in r.values() or (float(r["reference"]) == 0) != (r["relative_error"] == ""):
+            failures.append(f"validation.csv row {r}")
 
     # A braking car on the R = 150 m curve: its braking and cornering forces (signed) go below
     # its lowest radial force, which is what the quick look marks.
