@@ -98,7 +98,12 @@ std::optional<std::string> string_value(const toml::node* node) {
 
 std::string render_value(const toml::node& node) {
   if (const auto* s = node.as_string()) return '"' + s->get() + '"';
-  if (const auto* x = node.as_floating_point()) return fmt::format("{}", x->get());  // shortest form
+  if (const auto* x = node.as_floating_point()) {
+    // Shortest form, still a float as written: "cars = 4.0: expected an integer", not "= 4".
+    std::string text = fmt::format("{}", x->get());
+    if (text.find_first_of(".en") == std::string::npos) text += ".0";  // not 1e+20, inf, nan
+    return text;
+  }
   if (node.is_table()) return "{…}";
   if (const auto* a = node.as_array()) {
     if (a->empty()) return "[]";

@@ -58,7 +58,8 @@ std::optional<double> number_value(const toml::node* node);
 std::optional<std::int64_t> integer_value(const toml::node* node);
 std::optional<std::string> string_value(const toml::node* node);
 
-/// A value as one short line for an error message: strings quoted, floats in shortest form,
+/// A value as one short line for an error message: strings quoted, floats in shortest form
+/// with a decimal point (4.0),
 /// tables and arrays of tables as "{…}" and "[[…]]".
 std::string render_value(const toml::node& node);
 

@@ -117,17 +117,17 @@ TEST(ScenarioReader, NamesTablesAndValuesOfTheWrongKind) {
 
 TEST(ScenarioReader, NamesUnknownKeysWithTheirLineAndTheKeyMeant) {
   expect_parts(scenario_error(kScenario + "[vehicel]\nspeed = 3.0\n"),
-               {"s.toml:20: vehicel.speed = 3: unknown key (did you mean vehicle.speed?)"});
+               {"s.toml:20: vehicel.speed = 3.0: unknown key (did you mean vehicle.speed?)"});
   expect_parts(scenario_error(kScenario + "[outptu]\n"), {"s.toml:19: outptu = {…}: unknown key"});
   expect_parts(scenario_error("\"bridge.spans\" = [1.0]\n" + kScenario), {"s.toml:1: bridge.spans = [ 1.0 ]: unknown key"});
   expect_parts(scenario_error(kScenario, {parse_override("vehicle.stifness=3.0")}),
-               {"(--set): vehicle.stifness = 3: unknown key (did you mean vehicle.stiffness?)"});
+               {"(--set): vehicle.stifness = 3.0: unknown key (did you mean vehicle.stiffness?)"});
 }
 
 TEST(ScenarioReader, ReportsAnUnknownKeyOfATableReadBeforeABadValueOfALaterOne) {
   const std::string text = replaced(replaced(kScenario, "stiffness = 1.595e6\n", "stiffness = 1.595e6\ndampng = 1.0\n"),
                                     "name = \"newmark\"", "name = \"newmark\"\ndt = -1.0");
-  expect_parts(scenario_error(text), {"s.toml:17: vehicle.dampng = 1: unknown key (did you mean vehicle.damping?)"});
+  expect_parts(scenario_error(text), {"s.toml:17: vehicle.dampng = 1.0: unknown key (did you mean vehicle.damping?)"});
   expect_parts(scenario_error("nmae = \"x\"\n" + replaced(kScenario, "E = 2.87e9", "E = -1.0")),
                {"s.toml:1: nmae = \"x\": unknown key (did you mean name?)"});
 }
