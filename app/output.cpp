@@ -167,6 +167,15 @@ void write_results(const std::filesystem::path& dir, const RunResult& result, co
   write_atomically(dir / "summary.json", [&](std::ostream& out) { out << summary.dump(2) << '\n'; });
 }
 
+void print_amplification(std::ostream& out, const nlohmann::ordered_json& amplification) {
+  fmt::print(out, "\ndynamic amplification: the train's peak effect in the run over the crawl's\n");
+  fmt::print(out, "{:<22}{:>6}{:>14}{:>14}{:>14}\n", "effect", "unit", "run", "crawl", "factor");
+  for (const auto& [effect, values] : amplification.items())
+    fmt::print(out, "{:<22}{:>6}{:>14.6g}{:>14.6g}{:>14}\n", effect, effect.ends_with(".uz") ? "m" : "N*m",
+               values["run"].get<double>(), values["crawl"].get<double>(),
+               values["factor"].is_null() ? "-" : fmt::format("{:.5g}", values["factor"].get<double>()));
+}
+
 void print_summary(std::ostream& out, const nlohmann::ordered_json& summary) {
   fmt::print(out, "scenario {}  ({:.3f} s simulated, output {} Hz)\n", summary["scenario"]["name"].get<std::string>(),
              summary["scenario"]["duration_s"].get<double>(), summary["scenario"]["output_rate_hz"].get<double>());
@@ -193,17 +202,18 @@ void print_summary(std::ostream& out, const nlohmann::ordered_json& summary) {
                which);
   }
   if (!summary["vehicles"].empty()) {
-    fmt::print(out, "\n{:<14}{:>14}{:>14}{:>14}{:>14}{:>15}\n", "vehicle", "az_max (m/s2)", "ay_max (m/s2)",
+    fmt::print(out, "\n{:<14}{:>14}{:>14}{:>14}{:>14}{:>17}\n", "vehicle", "az_max (m/s2)", "ay_max (m/s2)",
                "uz_max (mm)", "uy_max (mm)", "roll_max (mrad)");
     for (const auto& [body, values] : summary["vehicles"].items()) {
       fmt::print(out, "{:<14}{:>14.4f}{:>14.4f}", body, values["az_max"].get<double>(), values["ay_max"].get<double>());
       if (values.contains("uz_max"))  // a body, not one of its points (accelerations only)
-        fmt::print(out, "{:>14.4f}{:>14.4f}{:>15.4f}", 1e3 * values["uz_max"].get<double>(),
+        fmt::print(out, "{:>14.4f}{:>14.4f}{:>17.4f}", 1e3 * values["uz_max"].get<double>(),
                    1e3 * values["uy_max"].get<double>(), 1e3 * values["roll_max"].get<double>());
       fmt::print(out, "\n");
     }
   }
   if (summary.contains("comfort")) print_comfort(out, summary["comfort"]);
+  if (summary.contains("dynamic_amplification")) print_amplification(out, summary["dynamic_amplification"]);
   const auto& s = summary["solver"];
   fmt::print(out, "\nsolver {}: {:.3f} s wall, {} steps, {} residual evals, {} Jacobians, {} factorizations, "
              "{} symbolic, {} iterations, {} failures\n",

@@ -23,6 +23,9 @@ void write_results(const std::filesystem::path& dir, const RunResult& result, co
 /// dynamic amplification (null where the crawl's peak is zero).
 nlohmann::ordered_json amplification_summary(const Simulation& simulation, const RunResult& run, const RunResult& crawl);
 
+/// summary.json's dynamic_amplification as a table: per effect its run, crawl and factor.
+void print_amplification(std::ostream& out, const nlohmann::ordered_json& amplification);
+
 void print_summary(std::ostream& out, const nlohmann::ordered_json& summary);
 
 }  // namespace monovbi

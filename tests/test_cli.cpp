@@ -160,6 +160,47 @@ TEST(Cli, LowestTyreForceIsARadialOne) {
   fs::remove_all(out);
 }
 
+/// The line of `text` that starts with `start`, or "".
+std::string line_starting(const std::string& text, const std::string& start) {
+  std::istringstream lines(text);
+  for (std::string line; std::getline(lines, line);)
+    if (line.starts_with(start)) return line;
+  return "";
+}
+
+// One car on the viaduct for 0.3 s, coarsely sampled: these tests check the tables, not the physics.
+const std::string kShortViaductRun = "run " + std::string(MONOVBI_SOURCE_DIR) + "/scenarios/jiaoxin.toml"
+                                     " --set vehicle.cars=1 --set output.duration=0.3 --set output.rate=100.0";
+
+// Each column title of the vehicle table stands apart, right-aligned over its values.
+TEST(Cli, VehicleTableHeadersStandApart) {
+  const fs::path out = fresh_dir("vehicle-table");
+  const Outcome o = monovbi(kShortViaductRun + " --out " + out.string());
+  ASSERT_EQ(o.exit_code, 0) << o.stderr_text;
+  const std::string header = line_starting(o.stdout_text, "vehicle "), car = line_starting(o.stdout_text, "car1 ");
+  for (const char* title : {" az_max (m/s2)", " ay_max (m/s2)", " uz_max (mm)", " uy_max (mm)", " roll_max (mrad)"})
+    EXPECT_NE(header.find(title), std::string::npos) << title << " in\n" << header;
+  EXPECT_EQ(header.size(), car.size()) << header << "\n" << car;  // the last column's right edge
+  fs::remove_all(out);
+}
+
+// --amplification prints its factors on stdout, as summary.json holds them.
+TEST(Cli, AmplificationPrintsItsTable) {
+  const fs::path out = fresh_dir("amplification");
+  const Outcome o = monovbi(kShortViaductRun + " --amplification --out " + out.string());
+  ASSERT_EQ(o.exit_code, 0) << o.stderr_text;
+  const auto summary = nlohmann::json::parse(std::ifstream(out / "summary.json"));
+  ASSERT_TRUE(summary.contains("dynamic_amplification"));
+  EXPECT_NE(o.stdout_text.find("dynamic amplification"), std::string::npos) << o.stdout_text;
+  for (const auto& [effect, values] : summary["dynamic_amplification"].items()) {
+    const std::string line = line_starting(o.stdout_text, effect + " ");
+    EXPECT_NE(line.find(fmt::format(" {:.6g} ", values["run"].get<double>())), std::string::npos) << effect << ": " << line;
+    const std::string factor = values["factor"].is_null() ? "-" : fmt::format("{:.5g}", values["factor"].get<double>());
+    EXPECT_TRUE(line.ends_with(" " + factor)) << effect << ": " << line;
+  }
+  fs::remove_all(out);
+}
+
 TEST(Cli, ModesPrintsClassifiedFrequencies) {
   const fs::path out = fresh_dir("modes");
   const Outcome o = monovbi("modes " + kScenario + " --count 6 --out " + out.string());
