@@ -221,6 +221,26 @@ class KeyReader {
   std::set<std::string> consumed_;
 };
 
+/// The key of the same quantity in the other unit (vehicle.speed and vehicle.speed_kmh), or "".
+std::string other_unit_key(const std::string& key) {
+  const auto [parent, name] = split_key(key);
+  const std::string table = parent.empty() ? "" : parent + ".";
+  if (name == "speed" || name == "target_speed") return table + name + "_kmh";
+  if (name == "speed_kmh" || name == "target_speed_kmh") return table + name.substr(0, name.size() - 4);
+  return "";
+}
+
+/// An override in one unit replaces the file's value in the other: --set vehicle.speed=13.9
+/// on a file with speed_kmh. Overrides of both units stay, and are refused as the file's would be.
+void drop_other_units(toml::table& root, const std::set<std::string>& overridden) {
+  for (const std::string& key : overridden) {
+    const std::string other = other_unit_key(key);
+    if (other.empty() || overridden.count(other)) continue;
+    const auto [parent, name] = split_key(other);
+    if (toml::table* table = parent.empty() ? &root : root.at_path(parent).as_table()) table->erase(name);
+  }
+}
+
 void apply_override(toml::table& root, const Override& override_, const std::string& file) {
   toml::table* table = &root;
   std::string_view rest = override_.key;
@@ -1098,6 +1118,7 @@ Scenario load_scenario(toml::table root, const std::filesystem::path& file, cons
     apply_override(root, o, file.string());
     overridden.insert(o.key);
   }
+  drop_other_units(root, overridden);
 
   KeyReader keys(root, file.string(), overridden);
   Scenario scenario;

@@ -142,7 +142,26 @@ TEST_F(ScenarioFile, UnknownLinearSolverIsNamed) {
   expect_error(kValid + "", {"solver.linear_solver", "\"lu\"", "unknown linear solver"}, {{"solver.linear_solver", "\"lu\""}});
 }
 TEST_F(ScenarioFile, TooFewElementsIsNamed) { expect_error(with("elements_per_span", "elements_per_span = 1"), {"bridge.elements_per_span", "1"}); }
-TEST_F(ScenarioFile, BothSpeedsAreRejected) { expect_error(kValid + "", {"vehicle.speed"}, {{"vehicle.speed", "3.0"}}); }
+TEST_F(ScenarioFile, BothSpeedsAreRejected) {
+  expect_error(with("speed_kmh", "speed_kmh = 100.0\nspeed = 3.0"), {"vehicle.speed", "not both"});
+  expect_error(kValid, {"(--set)", "vehicle.speed", "not both"},
+               {parse_override("vehicle.speed=3.0"), parse_override("vehicle.speed_kmh=10.0")});
+}
+
+// A speed set in one unit replaces the file's in the other, so that a scenario in km/h can be
+// run at a speed in m/s (and back) without editing it.
+TEST_F(ScenarioFile, SpeedOverrideReplacesTheFilesSpeedInTheOtherUnit) {
+  const fs::path in_kmh = write(kValid);
+  EXPECT_DOUBLE_EQ(load_scenario(in_kmh, {parse_override("vehicle.speed=13.9")}).vehicle.speed, 13.9);
+  const fs::path in_ms = write(with("speed_kmh", "speed = 13.9"));
+  EXPECT_DOUBLE_EQ(load_scenario(in_ms, {parse_override("vehicle.speed_kmh=36.0")}).vehicle.speed, 10.0);
+  const std::string braking = with("speed_kmh", "") + "[vehicle.motion]\nkind = \"uniform\"\nspeed_kmh = 36.0\n"
+                                                     "acceleration = -1.0\ntarget_speed = 2.0\n";
+  const Scenario s = load_scenario(write(braking), {parse_override("vehicle.motion.speed=5.0"),
+                                                    parse_override("vehicle.motion.target_speed_kmh=3.6")});
+  EXPECT_DOUBLE_EQ(s.vehicle.speed, 5.0);
+  EXPECT_DOUBLE_EQ(s.vehicle.motion.speed(100.0), 1.0);  // stopped braking at the target, 3.6 km/h
+}
 TEST_F(ScenarioFile, SyntaxErrorGivesLine) { expect_error("[bridge\nspans = 1", {":1:"}); }
 
 TEST_F(ScenarioFile, AlignmentShortFormAndSegments) {
