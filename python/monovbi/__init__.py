@@ -9,11 +9,12 @@ Scenarios are read and checked by the command's own loader, runs are the command
 summaries its summary.json; bad input raises ScenarioError with the command's one-line message.
 """
 
-import csv
-import json
-import math
-import os
-from pathlib import Path
+# Imported under private names: the package's namespace is its API alone (as __all__).
+import csv as _csv
+import json as _json
+import math as _math
+import os as _os
+from pathlib import Path as _Path
 
 from . import _monovbi
 from ._monovbi import (ScenarioError, SolverError, SosFilter, butterworth_bandpass, butterworth_highpass,
@@ -21,8 +22,8 @@ from ._monovbi import (ScenarioError, SolverError, SosFilter, butterworth_bandpa
                        resample, rms, sperling_correction, sperling_index, weighted_rms)
 
 __all__ = [
-    "Scenario", "Result", "ScenarioError", "SolverError", "load", "run", "modes", "irregularity", "sweep",
-    "SosFilter", "butterworth_lowpass", "butterworth_highpass", "butterworth_bandpass", "iso2631_filter",
+    "Scenario", "Result", "SweepResult", "ScenarioError", "SolverError", "load", "run", "modes", "irregularity",
+    "sweep", "SosFilter", "butterworth_lowpass", "butterworth_highpass", "butterworth_bandpass", "iso2631_filter",
     "iso2631_analog_response", "comfort_weighting", "weighted_rms", "sperling_index", "sperling_correction",
     "peak_abs", "rms", "resample",
 ]
@@ -35,14 +36,14 @@ def _toml(value):
     if isinstance(value, int):
         return str(value)
     if isinstance(value, float):
-        return repr(value) if math.isfinite(value) else ("nan" if math.isnan(value) else
+        return repr(value) if _math.isfinite(value) else ("nan" if _math.isnan(value) else
                                                           ("inf" if value > 0 else "-inf"))
-    if isinstance(value, (str, os.PathLike)):
-        return json.dumps(os.fspath(value), ensure_ascii=False)  # a TOML basic string
+    if isinstance(value, (str, _os.PathLike)):
+        return _json.dumps(_os.fspath(value), ensure_ascii=False)  # a TOML basic string
     if isinstance(value, (list, tuple)):
         return "[" + ", ".join(_toml(v) for v in value) + "]"
     if isinstance(value, dict):
-        return "{" + ", ".join(f"{json.dumps(str(k))} = {_toml(v)}" for k, v in value.items()) + "}"
+        return "{" + ", ".join(f"{_json.dumps(str(k))} = {_toml(v)}" for k, v in value.items()) + "}"
     if hasattr(value, "__index__"):
         return str(value.__index__())
     if hasattr(value, "__float__"):
@@ -86,9 +87,9 @@ class Scenario:
 def _load(source, sets, force):
     if isinstance(source, dict):
         name = source.get("name", "scenario")
-        native = _monovbi.load_table(source, Path(f"{name}.toml"), sets, force)
+        native = _monovbi.load_table(source, _Path(f"{name}.toml"), sets, force)
     else:
-        native = _monovbi.load_file(Path(source), sets, force)
+        native = _monovbi.load_file(_Path(source), sets, force)
     return Scenario(source, sets, force, native)
 
 
@@ -173,7 +174,7 @@ class SweepResult:
     `table`, sweep.csv's columns (numbers as floats where every cell is one)."""
 
     def __init__(self, out, exit_code):
-        self.out, self.exit_code = Path(out), exit_code
+        self.out, self.exit_code = _Path(out), exit_code
         self.table = _read_table(self.out / "sweep.csv")
 
     def __repr__(self):
@@ -182,7 +183,7 @@ class SweepResult:
 
 def _read_table(path):
     with open(path, newline="") as f:
-        rows = list(csv.reader(f))
+        rows = list(_csv.reader(f))
     if not rows:
         return {}
     columns = {name: [row[j] if j < len(row) else "" for row in rows[1:]] for j, name in enumerate(rows[0])}
@@ -198,4 +199,4 @@ def sweep(sweep_file, out, jobs=0, resume=False, progress=False):
     """Runs a sweep file as `monovbi sweep FILE --out OUT` does (it writes OUT/cases/ and
     OUT/sweep.csv; resume continues an interrupted sweep there). jobs: cases at once (0: all
     cores). progress: the command's log on stderr. Raises ScenarioError for bad input."""
-    return SweepResult(out, _monovbi.sweep(Path(sweep_file), Path(out), int(jobs), bool(resume), bool(progress)))
+    return SweepResult(out, _monovbi.sweep(_Path(sweep_file), _Path(out), int(jobs), bool(resume), bool(progress)))
