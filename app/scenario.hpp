@@ -45,7 +45,7 @@ struct VehicleSpec {
   double passenger_density = 9.0;   ///< persons/m²
   double passenger_mass = 50.0;     ///< kg per person
   std::vector<std::pair<std::string, double>> parameters;  ///< [vehicle.parameters] overrides, all cars
-  bool unilateral_tyres = false;    ///< tyres cannot pull: they lift off (docs/theory.md §4.4)
+  bool unilateral_tyres = false;    ///< tyres cannot pull: they lift off (docs/theory.md §4.2)
   double speed = 0.0;      ///< m/s, at t = 0
   /// How the train moves: vehicle.speed's constant speed, or [vehicle.motion]'s law.
   MotionLaw motion = MotionLaw::constant(0.0);

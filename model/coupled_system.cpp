@@ -299,7 +299,7 @@ void CoupledSystem::add_curve_loads(double t, Vector& f, Index first, double sca
     f[i + 4] += scale * body.yaw_inertia * v2 * g.curvature_rate + scale * body.yaw_inertia * dv * g.curvature;
   }
   // A speed change: the bodies' d'Alembert forces and the tyres' longitudinal forces, as
-  // moments (docs/theory.md §4.6).
+  // moments (docs/theory.md §4.3).
   if (now.acceleration != 0.0)
     for (auto [i, coefficient] : vehicle_.tangential_loads) f[first + i] += scale * now.acceleration * coefficient;
 }

@@ -60,7 +60,7 @@ class CoupledSystem final : public SecondOrderSystem {
   /// the speed changes, the longitudinal forces of the surface on the tyres that carry the
   /// train's inertia, along +x (N; m·a).
   void interaction_forces(double t, const Vector& u, const Vector& v, Vector& F) const override;
-  /// Modes: one per unilateral contact, on while it touches (docs/theory.md §4.4); its
+  /// Modes: one per unilateral contact, on while it touches (docs/theory.md §4.2); its
   /// switching function is the force P + k·g + c·ġ it would carry.
   std::size_t mode_count() const override { return unilateral_.size(); }
   void switching_functions(double t, const Vector& u, const Vector& v, std::span<double> g) const override;
@@ -88,7 +88,7 @@ class CoupledSystem final : public SecondOrderSystem {
     return vehicle_.motion.station(t) - vehicle_.contacts[k].offset;
   }
   /// Below this speed (m/s) the rolling tyres' slip forces fade out linearly, to none at rest
-  /// (docs/theory.md §4.3): the slip model's damping K_α/v has no meaning at a standstill.
+  /// (docs/theory.md §4.1): the slip model's damping K_α/v has no meaning at a standstill.
   static constexpr double kSlipFadeSpeed = 1.0;
   /// Whether the train's speed changes (a ≠ 0 somewhere): the running tyres' longitudinal
   /// forces are then in interaction_forces(), after the rolling tyres' lateral ones.
@@ -139,7 +139,7 @@ class CoupledSystem final : public SecondOrderSystem {
   [[nodiscard]] const Kinematics& kinematics(double t) const;
   /// F − preload = k·g + c·ġ, the contact force beyond its static share, N.
   [[nodiscard]] double dynamic_force(std::size_t k, const Kinematics& now, const Vector& u, const Vector& v) const;
-  /// α of rolling tyre j (rad), docs/theory.md §4.3.
+  /// α of rolling tyre j (rad), docs/theory.md §4.1.
   [[nodiscard]] double slip_angle(std::size_t j, const Kinematics& now, const Vector& u, const Vector& v) const;
   /// Whether rolling tyre j grips now: it is not lifted off (at rest its gain is zero).
   [[nodiscard]] bool grips(std::size_t j) const { return !lifted(vehicle_.rolling_tyres[j].contact); }

@@ -1,6 +1,6 @@
 #pragma once
 // How the train moves along the track: the station of its leading contact s(t), its speed
-// v(t) and its tangential acceleration a(t) (docs/theory.md §4.6).
+// v(t) and its tangential acceleration a(t) (docs/theory.md §4.3).
 
 #include <cmath>
 #include <optional>

@@ -50,16 +50,16 @@ struct ContactPoint {
   /// on a curve the surface there is offset from the body's frame (docs/theory.md §4).
   double lever = 0.0;
   /// A unilateral tyre cannot pull: it lifts off where its force would fall below zero and
-  /// lands where it would rise above (a mode of the system, docs/theory.md §4.4).
+  /// lands where it would rise above (a mode of the system, docs/theory.md §4.2).
   bool unilateral = false;
   BogieId bogie{};  ///< the bogie it is mounted on (monorail trains)
   /// kg: the mass whose tangential inertia this tyre carries into the surface (a running
   /// tyre). When the train's speed changes at a, the surface pushes it with m·a along the
-  /// track and the girder takes −m·a there (docs/theory.md §4.6); 0 for tyres that carry none.
+  /// track and the girder takes −m·a there (docs/theory.md §4.3); 0 for tyres that carry none.
   double longitudinal_mass = 0.0;
 };
 
-/// A rolling tyre's lateral slip (docs/theory.md §4.3): the slip angle
+/// A rolling tyre's lateral slip (docs/theory.md §4.1): the slip angle
 /// α = (ẏ_patch − ẏ_surface)/v − ψ − κ·lever is the angle between the contact patch's
 /// velocity over the surface material and the tyre's heading (the curvilinear frame turns
 /// at −vκ, which moves a patch a lever ahead by −vκ·lever). The surface pushes the tyre with
@@ -121,7 +121,7 @@ struct VehicleModel {
   /// rotation): each body's d'Alembert force −m·a at its centre of gravity and the
   /// longitudinal forces its neighbours and tyres pass to it, as moments about its centre of
   /// gravity (the unknowns have no longitudinal motion). At acceleration a, unknown i gets
-  /// a·coefficient (docs/theory.md §4.6).
+  /// a·coefficient (docs/theory.md §4.3).
   std::vector<std::pair<Index, double>> tangential_loads;
 
   [[nodiscard]] Index unknowns() const { return static_cast<Index>(mass.size()); }

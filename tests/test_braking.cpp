@@ -1,4 +1,4 @@
-// A train changing speed (docs/theory.md §4.6): the braking force reaches the bearings, the
+// A train changing speed (docs/theory.md §4.3): the braking force reaches the bearings, the
 // car body pitches as its suspension allows, the longitudinal forces do the kinetic energy's
 // work, and a train that keeps its speed gives the constant-speed results bit for bit.
 

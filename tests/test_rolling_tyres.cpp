@@ -1,4 +1,4 @@
-// The running tyres' lateral slip (docs/theory.md §4.3): the slip angle from the patch's
+// The running tyres' lateral slip (docs/theory.md §4.1): the slip angle from the patch's
 // velocity, the bogie's heading and the frame's turn on a curve; the cornering force and
 // the self-aligning torque it gives, the bridge taking both back; the tangent.
 

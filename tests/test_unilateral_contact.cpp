@@ -1,4 +1,4 @@
-// Unilateral tyres (docs/theory.md §4.4): a mass on an undamped unilateral spring, thrown
+// Unilateral tyres (docs/theory.md §4.2): a mass on an undamped unilateral spring, thrown
 // up from its static equilibrium, bounces: in contact it swings at ω = √(k/m), it leaves
 // the spring where the spring force reaches zero, flies under gravity, and lands with the
 // speed it left with. Closed form against every integrator: the lift-off and landing times,
