@@ -1,7 +1,7 @@
 # The monovbi command: scenario files in, the output contract out.
 add_library(monovbi_app data_directory.cpp input_keys.cpp scenario.cpp simulation.cpp studies.cpp output.cpp comfort_summary.cpp measured.cpp validate.cpp error_estimate.cpp history_check.cpp bridge_forces.cpp
   sweep.cpp sweep_table.cpp sweep_run.cpp sweep_processes.cpp
-  progress_line.cpp vtk_writer.cpp)
+  progress_line.cpp vtk_writer.cpp provenance.cpp)
 monovbi_layer(monovbi_app app app)
 # The closed forms that `monovbi validate` checks against (validation/closed_forms/).
 target_include_directories(monovbi_app PRIVATE ${PROJECT_SOURCE_DIR})
@@ -13,6 +13,28 @@ target_compile_options(monovbi_app PRIVATE ${MONOVBI_WARNINGS})
 # path: the installed tree may be moved as a whole).
 file(RELATIVE_PATH monovbi_data_from_bindir ${CMAKE_INSTALL_FULL_BINDIR} ${CMAKE_INSTALL_FULL_DATADIR}/monovbi)
 target_compile_definitions(monovbi_app PRIVATE MONOVBI_DATA_FROM_BINDIR="${monovbi_data_from_bindir}")
+
+# The source commit that `monovbi --version` and summary.json's provenance report, read once at
+# configure time (nothing runs at build time); "unknown" outside a git checkout, e.g. a tarball.
+set(monovbi_commit unknown)
+find_package(Git QUIET)
+if(GIT_FOUND AND EXISTS ${PROJECT_SOURCE_DIR}/.git)
+  execute_process(COMMAND ${GIT_EXECUTABLE} describe --always --dirty --abbrev=12
+                  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} RESULT_VARIABLE git_status
+                  OUTPUT_VARIABLE git_describe OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+  if(git_status EQUAL 0 AND git_describe)
+    set(monovbi_commit ${git_describe})
+  endif()
+  # A commit or checkout (a new line in logs/HEAD) reconfigures, so that the commit stays current.
+  execute_process(COMMAND ${GIT_EXECUTABLE} rev-parse --absolute-git-dir WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+                  OUTPUT_VARIABLE git_dir OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+  if(git_dir AND EXISTS ${git_dir}/logs/HEAD)
+    set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${git_dir}/logs/HEAD)
+  endif()
+endif()
+# On the one file that uses them, so that a new commit recompiles that file alone.
+set_source_files_properties(provenance.cpp PROPERTIES COMPILE_DEFINITIONS
+  "MONOVBI_VERSION=\"${PROJECT_VERSION}\";MONOVBI_COMMIT=\"${monovbi_commit}\"")
 
 # `monovbi sweep` under mpirun (docs/sweep.md): optional, on when MPI's C API and mpiexec are found.
 # MONOVBI_MPI (0/1) and MONOVBI_MPIEXEC are public so that the tests know what was built.

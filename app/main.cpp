@@ -19,6 +19,7 @@
 #include "app/error_estimate.hpp"
 #include "app/output.hpp"
 #include "app/progress_line.hpp"
+#include "app/provenance.hpp"
 #include "app/scenario.hpp"
 #include "app/simulation.hpp"
 #include "app/studies.hpp"
@@ -109,6 +110,11 @@ std::vector<Override> overrides_from(const std::vector<std::string>& sets, const
 int run_command(const RunArguments& args) {
   Scenario scenario = load_scenario(args.scenario, overrides_from(args.sets, args.solver), args.force);
   if (args.amplification) scenario.output.bridge_forces = true;  // the pier-base moments
+  // Read now, so that the hash is of the file as it was run, not as it is after an edit.
+  std::vector<std::string> overrides = args.sets;
+  if (!args.solver.empty()) overrides.push_back(fmt::format("solver.name=\"{}\"", args.solver));
+  nlohmann::ordered_json provenance = provenance_of(scenario, overrides);
+  if (args.crawl) provenance["solver"] = {{"name", "quasi-static"}};  // no integrator runs
   const Simulation simulation(scenario);
   std::optional<VtkSeries> vtk;
   if (!args.vtk.empty()) vtk.emplace(simulation, VtkOptions{args.vtk, args.vtk_every, args.vtk_scale});
@@ -123,6 +129,7 @@ int run_command(const RunArguments& args) {
   if (args.amplification) summary["dynamic_amplification"] = amplification_summary(simulation, result, simulation.crawl());
   if (const int runs = args.error_estimate ? args.error_estimate : scenario.error_estimate_runs; runs > 0)
     summary["error_estimate"] = estimate_errors(simulation, summary, runs, args.quiet ? nullptr : &std::cerr);
+  summary["provenance"] = std::move(provenance);
   const auto dir = output_dir(args.out, scenario);
   write_results(dir, result, summary);
   const std::filesystem::path series = vtk ? vtk->write() : std::filesystem::path();
@@ -240,6 +247,7 @@ int modes_command(const ModesArguments& args) {
 int main(int argc, char** argv) {
   CLI::App app{"monovbi: straddle-monorail train / curved track-beam bridge coupled vibration"};
   app.require_subcommand(1);
+  app.set_version_flag("--version", version_line(), "Print the version and source commit, then exit");
 
   RunArguments run_args;
   CLI::App* run = app.add_subcommand("run", "Run a scenario; writes DIR/history.csv and DIR/summary.json");
@@ -325,6 +333,8 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForHelp& e) {
     return app.exit(e);
   } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
     app.exit(e);

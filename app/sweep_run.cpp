@@ -18,6 +18,7 @@
 #include <toml++/toml.h>
 
 #include "app/output.hpp"
+#include "app/provenance.hpp"
 #include "app/toml_file.hpp"
 #include "app/simulation.hpp"
 #include "app/sweep.hpp"
@@ -115,6 +116,9 @@ CaseOutcome run_case(const SweepDefinition& sweep, const SweepCase& c, const fs:
   fs::remove_all(partial);
   fs::create_directories(partial);
   const Scenario scenario = load_scenario(sweep.scenario, sweep.overrides(c));
+  std::vector<std::string> assignments;  // the sweep's fixed keys, then the case's values
+  for (const Override& o : sweep.overrides(c)) assignments.push_back(o.key + "=" + o.value);
+  nlohmann::ordered_json provenance = provenance_of(scenario, assignments);
   nlohmann::ordered_json record{{"id", c.id}};
   nlohmann::ordered_json& keys = record["keys"] = nlohmann::ordered_json::object();
   for (std::size_t k = 0; k < sweep.keys.size(); ++k)
@@ -123,7 +127,9 @@ CaseOutcome run_case(const SweepDefinition& sweep, const SweepCase& c, const fs:
   try {
     const Simulation simulation(scenario);
     const RunResult result = simulation.run();
-    write_results(partial, result, make_summary(simulation, result));
+    nlohmann::ordered_json summary = make_summary(simulation, result);
+    summary["provenance"] = std::move(provenance);
+    write_results(partial, result, summary);
   } catch (const SolverError& e) {
     outcome = {kCaseSolverFailure, describe(e), 0.0};
   }

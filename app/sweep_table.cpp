@@ -81,8 +81,9 @@ void SweepTable::add_summary(SweepRow& row, const nlohmann::ordered_json& summar
         }
       };
   for (const auto& [section, content] : summary.items()) {
-    // The bridge model's description (its unknowns, modes) is in each case's summary.json.
-    if (section == "units" || section == "bridge_model") continue;
+    // The bridge model's description (its unknowns, modes) and what produced the case
+    // (provenance: settings, not results) are in each case's summary.json.
+    if (section == "units" || section == "bridge_model" || section == "provenance") continue;
     if (section == "scenario") {
       if (content.contains("duration_s")) set(row.metrics, metrics.index("duration_s"), content["duration_s"].get<double>());
     } else if (section == "solver") {

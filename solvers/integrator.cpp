@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "solvers/integrator_factories.hpp"
+#include "solvers/newmark_family.hpp"
 
 namespace monovbi {
 
@@ -11,6 +12,10 @@ const std::vector<std::string>& integrator_names() {
   static const std::vector<std::string> names{"newmark-staggered", "newmark", "generalized-alpha",
                                               "ida", "arkode"};
   return names;
+}
+
+double fixed_step_in_interval(double interval, double max_dt) {
+  return interval / static_cast<double>(newmark::steps_in_interval(interval, max_dt));
 }
 
 std::unique_ptr<Integrator> make_integrator(const IntegratorOptions& options) {

@@ -39,6 +39,10 @@ struct IntegratorOptions {
 inline constexpr double kAtolPerRtol = 1e-6, kAtolFloor = 1e-12;
 inline constexpr double kAtolVelocityPerRtol = 1e-4, kAtolVelocityFloor = 1e-10;
 
+/// The step the Newmark family takes between two output times `interval` apart when asked
+/// for steps of at most max_dt: the interval split into ⌈interval/max_dt⌉ equal steps.
+[[nodiscard]] double fixed_step_in_interval(double interval, double max_dt);
+
 /// Work done by an integrator, reported in summary.json.
 struct SolverCounters {
   long steps = 0;

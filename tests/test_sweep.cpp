@@ -8,10 +8,13 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <iterator>
 #include <sstream>
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
+#include "app/provenance.hpp"
 #include "app/sweep.hpp"
 #include "app/sweep_table.hpp"
 #include "model/csv.hpp"
@@ -309,6 +312,30 @@ TEST(SweepCommand, RunsCasesAndRefusesAnOccupiedFolderWithoutResume) {
   const Outcome changed = monovbi("sweep " + file.string() + " --out " + out.string() + " --resume", file.parent_path());
   EXPECT_EQ(changed.exit_code, 2);
   EXPECT_NE(changed.stderr_text.find("its cases changed"), std::string::npos) << changed.stderr_text;
+}
+
+// Each case's summary.json says what produced it: the sweep's fixed keys, then the case's
+// values (TOML text, as case.json writes them), as overrides of the base scenario, whose hash
+// it records (docs/output.md, "Provenance").
+TEST(SweepCommand, EachCaseSummaryRecordsItsProvenance) {
+  const fs::path file = sweep_file("cli_provenance", kTwoQuickCases);
+  const fs::path out = file.parent_path() / "out";
+  const Outcome o = monovbi("sweep " + file.string() + " --out " + out.string() + " --jobs 2", file.parent_path());
+  ASSERT_EQ(o.exit_code, 0) << o.stderr_text;
+  std::ifstream in(out / "cases" / "0001" / "summary.json");
+  const nlohmann::json p = nlohmann::json::parse(in).at("provenance");
+  EXPECT_EQ(p["overrides"], nlohmann::json({"solver.name=\"newmark\"", "solver.dt=0.001", "output.rate=250.0",
+                                            "vehicle.speed_kmh=150.0"}));
+  std::ifstream base(kBase, std::ios::binary);
+  const std::string bytes{std::istreambuf_iterator<char>(base), std::istreambuf_iterator<char>()};
+  EXPECT_EQ(p["scenario_fnv1a64"], fnv1a64_hex(bytes));
+  EXPECT_EQ(p["solver"]["name"], "newmark");
+  // Settings, not results: no column of sweep.csv.
+  std::ifstream csv(out / "sweep.csv");
+  std::string header;
+  std::getline(csv, header);
+  EXPECT_EQ(header.find("provenance"), std::string::npos) << header;
+  EXPECT_EQ(header.find("dt_s"), std::string::npos) << header;
 }
 
 TEST(SweepCommand, SolverFailureIsRecordedAndExitsWithThree) {

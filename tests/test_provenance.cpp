@@ -1,0 +1,108 @@
+// What produced a result: summary.json's provenance (docs/output.md, "Provenance") and
+// `monovbi --version`.
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "app/provenance.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using namespace monovbi;
+
+const std::string kScenario = std::string(MONOVBI_SOURCE_DIR) + "/scenarios/yang-yau.toml";
+
+fs::path fresh_dir(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / ("monovbi_provenance_" + std::to_string(::getpid()) + "_" + name);
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+std::string slurp(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+struct Outcome {
+  int exit_code;
+  std::string stdout_text, stderr_text;
+};
+
+/// The command run from the folder `cwd`, as a user runs it from a project folder.
+Outcome monovbi_in(const fs::path& cwd, const std::string& arguments) {
+  const std::string command = "cd '" + cwd.string() + "' && " + std::string(MONOVBI_BINARY) + " " + arguments +
+                              " >stdout.txt 2>stderr.txt";
+  const int status = std::system(command.c_str());
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(cwd / "stdout.txt"), slurp(cwd / "stderr.txt")};
+}
+
+// Coarse steps and output: these tests check the records, not the physics.
+const std::string kQuick = "--set solver.dt=1e-3 --set output.rate=250.0";
+
+TEST(Provenance, FnvOfKnownStrings) {
+  // The published FNV-1a 64-bit test vectors.
+  EXPECT_EQ(fnv1a64_hex(""), "cbf29ce484222325");
+  EXPECT_EQ(fnv1a64_hex("a"), "af63dc4c8601ec8c");
+  EXPECT_EQ(fnv1a64_hex("foobar"), "85944171f73967e8");
+}
+
+TEST(Provenance, RunRecordsOverridesScenarioHashAndSettings) {
+  const fs::path dir = fresh_dir("run");
+  const Outcome o = monovbi_in(dir, "run " + kScenario + " --solver newmark-staggered " + kQuick +
+                                        " --set solver.coupling_tolerance=1e-5 --quiet --out results");
+  ASSERT_EQ(o.exit_code, 0) << o.stderr_text;
+  const auto summary = nlohmann::json::parse(slurp(dir / "results" / "summary.json"));
+  ASSERT_TRUE(summary.contains("provenance")) << summary.dump(1);
+  const auto& p = summary["provenance"];
+  EXPECT_EQ(p["version"], std::string(program_version()));
+  EXPECT_EQ(p["commit"], std::string(source_commit()));
+  EXPECT_EQ(p["scenario_file"], kScenario);
+  EXPECT_EQ(p["scenario_fnv1a64"], fnv1a64_hex(slurp(kScenario)));
+  EXPECT_EQ(p["overrides"], nlohmann::json({"solver.dt=1e-3", "output.rate=250.0", "solver.coupling_tolerance=1e-5",
+                                            "solver.name=\"newmark-staggered\""}));
+  EXPECT_EQ(p["solver"]["name"], "newmark-staggered");
+  EXPECT_DOUBLE_EQ(p["solver"]["dt_max_s"].get<double>(), 1e-3);
+  EXPECT_DOUBLE_EQ(p["solver"]["dt_s"].get<double>(), 1e-3);  // 4 ms between outputs: 4 steps
+  EXPECT_DOUBLE_EQ(p["solver"]["coupling_tolerance"].get<double>(), 1e-5);
+  EXPECT_FALSE(p["solver"].contains("rtol"));  // a fixed-step scheme has none
+  EXPECT_EQ(p["bridge"]["reduction"], "none");
+  fs::remove_all(dir);
+}
+
+TEST(Provenance, AdaptiveSolverAndReducedBridgeRecordTheirSettings) {
+  const fs::path dir = fresh_dir("ida");
+  const Outcome o = monovbi_in(dir, "run " + kScenario + " --solver ida --set solver.rtol=1e-3 --set output.rate=250.0"
+                                    " --set bridge.reduction=modal --quiet --out results");
+  ASSERT_EQ(o.exit_code, 0) << o.stderr_text;
+  const auto p = nlohmann::json::parse(slurp(dir / "results" / "summary.json"))["provenance"];
+  EXPECT_DOUBLE_EQ(p["solver"]["rtol"].get<double>(), 1e-3);
+  EXPECT_DOUBLE_EQ(p["solver"]["atol_m"].get<double>(), 1e-9);  // follows rtol (docs/scenario.md)
+  EXPECT_FALSE(p["solver"].contains("dt_s"));
+  EXPECT_EQ(p["bridge"]["reduction"], "modal");
+  EXPECT_TRUE(p["bridge"].contains("modes_up_to_hz"));
+  EXPECT_TRUE(p["bridge"].contains("correction_points"));
+  fs::remove_all(dir);
+}
+
+TEST(Provenance, VersionFlagPrintsVersionAndCommit) {
+  const fs::path dir = fresh_dir("version");
+  const Outcome o = monovbi_in(dir, "--version");
+  EXPECT_EQ(o.exit_code, 0) << o.stderr_text;
+  EXPECT_EQ(o.stdout_text, version_line() + "\n");
+  EXPECT_EQ(o.stdout_text.rfind("monovbi " + std::string(program_version()) + " (commit ", 0), 0u) << o.stdout_text;
+  fs::remove_all(dir);
+}
+
+}  // namespace
