@@ -69,8 +69,12 @@ void run_plot_script(std::string_view name, const std::filesystem::path& dir, st
                                          instead));
 }
 
-std::filesystem::path output_dir(const std::string& requested, const Scenario& scenario) {
-  return requested.empty() ? std::filesystem::path("out") / scenario.name : std::filesystem::path(requested);
+/// --out, or the command's own default folder: out/<name>/ for run, out/<name>/<command>/
+/// for the others (modes, irregularity), so that no command overwrites another's files.
+std::filesystem::path output_dir(const std::string& requested, const Scenario& scenario, std::string_view command = {}) {
+  if (!requested.empty()) return requested;
+  const std::filesystem::path run_dir = std::filesystem::path("out") / scenario.name;
+  return command.empty() ? run_dir : run_dir / command;
 }
 
 struct ModesArguments {
@@ -85,7 +89,7 @@ struct ModesArguments {
 /// named by the DOF with the largest share of its modal mass.
 int vehicle_modes_command(const ModesArguments& args, const Scenario& scenario) {
   const auto [unknown_names, modes] = vehicle_modes_on_rigid_track(scenario);
-  const auto dir = output_dir(args.out, scenario);
+  const auto dir = output_dir(args.out, scenario, "modes");
   std::filesystem::create_directories(dir);
   std::ofstream table(dir / "vehicle_modes.csv");
   fmt::print(table, "mode,frequency_hz,dominant_dof,share\n");
@@ -180,7 +184,7 @@ int irregularity_command(const IrregularityArguments& args) {
   const IrregularitySample sample = sample_irregularity(scenario, args.spacing);
   const std::vector<double>&x = sample.x, &vertical = sample.vertical, &lateral = sample.lateral;
   const std::size_t samples = x.size();
-  const auto dir = output_dir(args.out, scenario);
+  const auto dir = output_dir(args.out, scenario, "irregularity");
   std::filesystem::create_directories(dir);
   {
     std::ofstream out(dir / "profile.csv");
@@ -221,7 +225,7 @@ int modes_command(const ModesArguments& args) {
     fmt::print("{:>5}{:>14.5f}  {:<10}{:>10.3f}{:>10.3f}{:>10.3f}{:>10.3f}{:>10.3f}\n", j + 1, m.frequency_hz,
                to_string(m.kind), m.vertical_share, m.lateral_share, m.torsional_share, m.axial_share, m.pier_share);
   }
-  const auto dir = output_dir(args.out, scenario);
+  const auto dir = output_dir(args.out, scenario, "modes");
   std::filesystem::create_directories(dir);
   std::ofstream table(dir / "modes.csv");
   fmt::print(table, "mode,frequency_hz,kind,vertical_share,lateral_share,torsional_share,axial_share,pier_share\n");
@@ -284,7 +288,7 @@ int main(int argc, char** argv) {
   modes->add_option("scenario", modes_args.scenario, "Scenario file (TOML)")->required();
   modes->add_option("--count", modes_args.count, "Number of modes (default 12)");
   modes->add_option("--set", modes_args.sets, "Override a key: section.key=value");
-  modes->add_option("--out", modes_args.out, "Output folder (default out/<name>/)");
+  modes->add_option("--out", modes_args.out, "Output folder (default out/<name>/modes/)");
   modes->add_flag("--vehicle", modes_args.vehicle, "Modes of the vehicle alone on a rigid track");
 
   SweepArguments sweep_args;
@@ -310,7 +314,7 @@ int main(int argc, char** argv) {
   validate->add_option("--window", validate_args.window, "Time window START END in s (default: all)")->expected(2);
   validate->add_option("--metric", validate_args.metric, "peak (default) or rms");
   validate->add_option("--tolerance", validate_args.tolerance, "Relative tolerance where the file gives none (0.1)");
-  validate->add_option("--out", validate_args.out, "Output folder (default out/validate/)");
+  validate->add_option("--out", validate_args.out, "Output folder (default out/validate/<stem of the file compared>/, or out/validate/analytical/)");
   validate->add_flag("!--no-plot", validate_args.plot, "Write validation.csv only");
   validate->add_option("--history", validate_args.history,
                        "Another code's time history (CSV) to check against a monovbi reference of --scenario");
@@ -324,7 +328,7 @@ int main(int argc, char** argv) {
       "irregularity", "Sample the scenario's track irregularity: DIR/profile.csv, psd.csv and irregularity.png");
   irregularity->add_option("scenario", irregularity_args.scenario, "Scenario file (TOML)")->required();
   irregularity->add_option("--set", irregularity_args.sets, "Override a key: section.key=value");
-  irregularity->add_option("--out", irregularity_args.out, "Output folder (default out/<name>/)");
+  irregularity->add_option("--out", irregularity_args.out, "Output folder (default out/<name>/irregularity/)");
   irregularity->add_option("--spacing", irregularity_args.spacing, "Sample spacing in m (default λ_min/8)");
   irregularity->add_flag("!--no-plot", irregularity_args.plot, "Write the CSV files only");
 

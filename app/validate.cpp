@@ -294,7 +294,16 @@ void write_validation_results(const std::filesystem::path& dir, const std::vecto
   fmt::print("wrote {}/validation.csv{}\n", dir.string(), plot ? " and validation.png" : "");
 }
 
-int validate_command(const ValidateArguments& args, const std::filesystem::path& data_dir) {
+std::filesystem::path default_validation_dir(const ValidateArguments& args) {
+  const std::filesystem::path root = "out/validate";
+  for (const std::string& compared : {args.history, args.measured, args.cases})
+    if (!compared.empty()) return root / std::filesystem::path(compared).stem();
+  return root / "analytical";
+}
+
+int validate_command(const ValidateArguments& given, const std::filesystem::path& data_dir) {
+  ValidateArguments args = given;
+  if (args.out.empty()) args.out = default_validation_dir(args).string();
   if (!args.history.empty()) return check_history_command(args, data_dir);
   const bool single = !args.measured.empty() || !args.scenario.empty();
   if (!args.cases.empty() && single)

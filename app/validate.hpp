@@ -84,7 +84,7 @@ struct ValidateArguments {
   std::string metric = "peak";
   double tolerance = 0.10;  ///< relative
   bool tolerance_given = false;  ///< --tolerance was on the command line
-  std::string out = "out/validate";
+  std::string out;  ///< --out; empty: default_validation_dir()
   bool plot = true;
   // --history: another code's history against a monovbi reference (app/history_check.hpp)
   std::string history;
@@ -92,6 +92,11 @@ struct ValidateArguments {
   double reference_rtol = 1e-8;
   std::optional<double> shift_tolerance;  ///< s; unset: one sample of the scenario's output
 };
+
+/// Where `validate` writes without --out: a folder per input under out/validate/, named by
+/// the file compared (history, measured record or validation file), or out/validate/analytical/,
+/// so that one check does not overwrite another's table.
+[[nodiscard]] std::filesystem::path default_validation_dir(const ValidateArguments& args);
 
 /// --tolerance of a history check when none is given: 1 % of the peak, and 0.01 normalised RMS.
 inline constexpr double kHistoryTolerance = 0.01;

@@ -1,5 +1,6 @@
-// What produced a result: summary.json's provenance (docs/output.md, "Provenance") and
-// `monovbi --version`.
+// What produced a result, and where each command puts it: summary.json's provenance
+// (docs/output.md, "Provenance"), `monovbi --version`, and the default output folders,
+// one per command, so that no command overwrites another's files.
 
 #include <sys/wait.h>
 #include <unistd.h>
@@ -13,6 +14,7 @@
 #include <nlohmann/json.hpp>
 
 #include "app/provenance.hpp"
+#include "app/validate.hpp"
 
 namespace {
 
@@ -103,6 +105,46 @@ TEST(Provenance, VersionFlagPrintsVersionAndCommit) {
   EXPECT_EQ(o.stdout_text, version_line() + "\n");
   EXPECT_EQ(o.stdout_text.rfind("monovbi " + std::string(program_version()) + " (commit ", 0), 0u) << o.stdout_text;
   fs::remove_all(dir);
+}
+
+TEST(DefaultOutputFolders, RunModesAndIrregularityEachWriteTheirOwn) {
+  const fs::path dir = fresh_dir("defaults");
+  const Outcome run = monovbi_in(dir, "run " + kScenario + " --solver newmark " + kQuick + " --quiet");
+  ASSERT_EQ(run.exit_code, 0) << run.stderr_text;
+  const Outcome modes = monovbi_in(dir, "modes " + kScenario + " --count 3");
+  ASSERT_EQ(modes.exit_code, 0) << modes.stderr_text;
+  const Outcome vehicle = monovbi_in(dir, "modes " + kScenario + " --vehicle");
+  ASSERT_EQ(vehicle.exit_code, 0) << vehicle.stderr_text;
+  const Outcome irregularity =
+      monovbi_in(dir, "irregularity " + kScenario + " --set irregularity.vertical=iso-a --no-plot");
+  ASSERT_EQ(irregularity.exit_code, 0) << irregularity.stderr_text;
+
+  const fs::path results = dir / "out" / "yang-yau";
+  EXPECT_TRUE(fs::exists(results / "history.csv"));
+  EXPECT_TRUE(fs::exists(results / "summary.json"));
+  EXPECT_TRUE(fs::exists(results / "modes" / "modes.csv"));
+  EXPECT_TRUE(fs::exists(results / "modes" / "vehicle_modes.csv"));
+  EXPECT_TRUE(fs::exists(results / "irregularity" / "profile.csv"));
+  // Nothing of one command lies in another's folder.
+  for (const char* stray : {"modes.csv", "mode_shapes.csv", "vehicle_modes.csv", "profile.csv", "psd.csv"})
+    EXPECT_FALSE(fs::exists(results / stray)) << stray;
+  EXPECT_FALSE(fs::exists(results / "modes" / "profile.csv"));
+  EXPECT_NE(modes.stdout_text.find("out/yang-yau/modes/modes.csv"), std::string::npos) << modes.stdout_text;
+  fs::remove_all(dir);
+}
+
+TEST(DefaultOutputFolders, ValidateWritesAFolderPerFileCompared) {
+  ValidateArguments args;
+  EXPECT_EQ(default_validation_dir(args), fs::path("out/validate/analytical"));
+  args.cases = "validation/cases.toml";
+  EXPECT_EQ(default_validation_dir(args), fs::path("out/validate/cases"));
+  args = {};
+  args.measured = "validation/measured/synthetic-50kmh.csv";
+  args.scenario = "scenarios/jiaoxin.toml";
+  EXPECT_EQ(default_validation_dir(args), fs::path("out/validate/synthetic-50kmh"));
+  args = {};
+  args.history = "their/history.csv";
+  EXPECT_EQ(default_validation_dir(args), fs::path("out/validate/history"));
 }
 
 }  // namespace
