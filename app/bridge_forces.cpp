@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include "app/si_units.hpp"
 #include "model/vehicle.hpp"
 
 namespace monovbi {
@@ -9,10 +10,14 @@ namespace monovbi {
 BridgeForces::BridgeForces(const Bridge& bridge, std::shared_ptr<const ForceRecovery> recovery, int reported_spans,
                            bool supports, const std::vector<SectionObservation>& sections)
     : bridge_(bridge), recovery_(std::move(recovery)) {
+  const auto add = [&](std::string column, bool moment) {
+    columns_.push_back(std::move(column));
+    units_.push_back(moment ? si::newton_metre : si::newton);
+  };
   const auto add_section = [&](const std::string& prefix, int span, double at, std::array<bool, 6> reported) {
     sections_.push_back({span, at, reported});
-    for (std::size_t c = 0; c < kSectionComponentNames.size(); ++c)
-      if (reported[c]) columns_.push_back(fmt::format("{}.{}", prefix, kSectionComponentNames[c]));
+    for (std::size_t c = 0; c < kSectionComponentNames.size(); ++c)  // N, Vy, Vz: forces; T, My, Mz: moments
+      if (reported[c]) add(fmt::format("{}.{}", prefix, kSectionComponentNames[c]), c >= 3);
   };
   if (supports) {
     for (const SupportSite& site : bridge.support_sites()) {
@@ -22,9 +27,10 @@ BridgeForces::BridgeForces(const Bridge& bridge, std::shared_ptr<const ForceReco
       sites_.push_back(site);
       const std::string prefix = bearing ? fmt::format("span{}.bearing_{}", site.span + 1, site.span_end ? "end" : "start")
                                          : fmt::format("pier{}.base", site.line);
-      for (const char* component : {"fx", "fy", "fz", "mx"}) columns_.push_back(prefix + "." + component);
+      for (const char* component : {"fx", "fy", "fz"}) add(prefix + "." + component, false);
+      add(prefix + ".mx", true);
       if (!bearing)
-        for (const char* component : {"my", "mz"}) columns_.push_back(prefix + "." + component);
+        for (const char* component : {"my", "mz"}) add(prefix + "." + component, true);
     }
   }
   // The sites' columns first, then the sections'.

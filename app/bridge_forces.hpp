@@ -8,6 +8,7 @@
 #include <array>
 #include <memory>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "app/scenario.hpp"
@@ -27,6 +28,8 @@ class BridgeForces {
   /// components per bearing (fx, fy, fz, mx), six per pier base (fx, fy, fz, mx, my, mz),
   /// those asked for per section (N, Vy, Vz, T, My, Mz); N and N·m.
   [[nodiscard]] const std::vector<std::string>& columns() const { return columns_; }
+  /// Their SI units, one per column: N for a force, N*m for a moment.
+  [[nodiscard]] const std::vector<std::string_view>& units() const { return units_; }
   /// The same columns under the structure's own weight alone (static).
   [[nodiscard]] const std::vector<double>& self_weight() const { return self_weight_; }
   /// The columns' values at time t in a state (u, v, a) of a system on this bridge, appended
@@ -52,6 +55,7 @@ class BridgeForces {
   std::vector<SupportSite> sites_;
   std::vector<Section> sections_;
   std::vector<std::string> columns_;
+  std::vector<std::string_view> units_;
   std::vector<double> self_weight_;
   mutable RecoveredBridge scratch_;
 };

@@ -1,11 +1,13 @@
 #include "app/simulation.hpp"
 #include "app/input_keys.hpp"
+#include "app/si_units.hpp"
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <tuple>
 
 #include <Eigen/SparseLU>
 #include <fmt/format.h>
@@ -233,7 +235,7 @@ Simulation::Simulation(const Scenario& scenario) : scenario_(scenario) {
 }
 
 double Simulation::Probe::read(const Vector& u, const Vector& v, const Vector& a) const {
-  const Vector& x = quantity == Quantity::displacement ? u : quantity == Quantity::velocity ? v : a;
+  const Vector& x = quantity == Quantity::velocity ? v : quantity == Quantity::acceleration ? a : u;
   switch (source) {
     case Source::bridge_axis: return axis.apply(x);
     case Source::unknown: return x[unknown];
@@ -335,14 +337,15 @@ void Simulation::add_probes() {
     }
     // Displacements relative to the track frame at the body's station (its equilibrium on a
     // rigid, smooth track): the paper's VVD and LVD, and the roll.
-    for (auto [suffix, unknown] :
-         {std::pair{".uz", body.vertical}, std::pair{".uy", body.lateral}, std::pair{".roll", body.roll}}) {
+    for (auto [suffix, unknown, quantity] :
+         {std::tuple{".uz", body.vertical, Quantity::displacement}, std::tuple{".uy", body.lateral, Quantity::displacement},
+          std::tuple{".roll", body.roll, Quantity::rotation}}) {
       const Source source = unknown < 0 ? Source::none : Source::unknown;
-      probes_.push_back({body.name + suffix, Quantity::displacement, source, {}, unknown < 0 ? -1 : v0 + unknown});
+      probes_.push_back({body.name + suffix, quantity, source, {}, unknown < 0 ? -1 : v0 + unknown});
     }
     // A speed change pitches the bodies (the nose dives under braking): reported with a motion law.
     if (scenario_.vehicle.motion_given && body.pitch >= 0)
-      probes_.push_back({body.name + ".pitch", Quantity::displacement, Source::unknown, {}, v0 + body.pitch});
+      probes_.push_back({body.name + ".pitch", Quantity::rotation, Source::unknown, {}, v0 + body.pitch});
     for (const VehicleBody::Point& point : body.points)
       for (const auto& [suffix, local] : {std::pair{".az", &point.vertical}, std::pair{".ay", &point.lateral}}) {
         Probe probe{body.name + "." + point.name + suffix, Quantity::acceleration, Source::combination};
@@ -431,13 +434,39 @@ Vector Simulation::initial_state() const {
 
 Vector Simulation::static_state(double t) const { return StaticSolver(*system_).solve(t); }
 
+std::string_view Simulation::Probe::unit() const {
+  switch (quantity) {
+    case Quantity::displacement: return si::metre;
+    case Quantity::rotation: return si::radian;
+    case Quantity::velocity: return si::metre_per_second;
+    case Quantity::acceleration: return si::metre_per_second_squared;
+  }
+  return {};
+}
+
+std::vector<std::pair<std::string, std::string_view>> Simulation::history_layout() const {
+  std::vector<std::pair<std::string, std::string_view>> layout{{"t", si::second}};
+  for (const Probe& probe : probes_) layout.emplace_back(probe.column, probe.unit());
+  if (scenario_.vehicle.motion_given)
+    layout.insert(layout.end(), {{"train.s", si::metre}, {"train.v", si::metre_per_second},
+                                 {"train.a", si::metre_per_second_squared}});
+  for (const ForceSum& sum : force_sums_) layout.emplace_back(sum.column, si::newton);
+  if (bridge_forces_)
+    for (std::size_t k = 0; k < bridge_forces_->columns().size(); ++k)
+      layout.emplace_back(bridge_forces_->columns()[k], bridge_forces_->units()[k]);
+  return layout;
+}
+
 std::vector<std::string> Simulation::history_columns() const {
-  std::vector<std::string> columns{"t"};
-  for (const Probe& probe : probes_) columns.push_back(probe.column);
-  if (scenario_.vehicle.motion_given) columns.insert(columns.end(), {"train.s", "train.v", "train.a"});
-  for (const ForceSum& sum : force_sums_) columns.push_back(sum.column);
-  if (bridge_forces_) columns.insert(columns.end(), bridge_forces_->columns().begin(), bridge_forces_->columns().end());
+  std::vector<std::string> columns;
+  for (auto& [column, unit] : history_layout()) columns.push_back(std::move(column));
   return columns;
+}
+
+std::vector<std::string> Simulation::history_units() const {
+  std::vector<std::string> units;
+  for (const auto& [column, unit] : history_layout()) units.emplace_back(unit);
+  return units;
 }
 
 void Simulation::add_force_sums() {
@@ -510,9 +539,13 @@ RunResult Simulation::start_result(std::string solver_name) const {
   RunResult result;
   result.solver_name = std::move(solver_name);
   result.history.columns = history_columns();
+  result.history.units = history_units();
   if (!force_sums_.empty()) {
     result.tyres.columns.push_back("t");
     for (std::string& name : system_->interaction_force_names()) result.tyres.columns.push_back(std::move(name));
+    // The interaction forces are forces: the radial, cornering and longitudinal ones alike.
+    result.tyres.units.assign(result.tyres.columns.size(), std::string(si::newton));
+    result.tyres.units.front() = si::second;
   }
   return result;
 }

@@ -4,6 +4,8 @@
 
 #include <memory>
 #include <string>
+#include <string_view>
+#include <utility>
 #include <vector>
 
 #include "app/bridge_forces.hpp"
@@ -17,6 +19,7 @@ namespace monovbi {
 /// Sampled time histories, one column per probe; columns[0] is "t" (s).
 struct History {
   std::vector<std::string> columns;
+  std::vector<std::string> units;  ///< each column's SI unit (si_units.hpp), for summary.json's column_units
   std::vector<std::vector<double>> rows;
 
   [[nodiscard]] std::size_t column(const std::string& name) const;
@@ -55,6 +58,8 @@ class Simulation {
   [[nodiscard]] Vector static_state(double t) const;
   /// history.csv's columns: t, the probes, the tyre-force sums, the bridge forces.
   [[nodiscard]] std::vector<std::string> history_columns() const;
+  /// Their SI units, one per column: each read where its column is defined.
+  [[nodiscard]] std::vector<std::string> history_units() const;
   /// The bearings' and pier bases' forces; null unless output.bridge_forces.
   [[nodiscard]] const BridgeForces* bridge_forces() const { return bridge_forces_.get(); }
 
@@ -87,7 +92,8 @@ class Simulation {
   /// of one unknown (a vehicle body's motion), or of nothing (a body without that motion).
   struct Probe {
     std::string column;
-    enum class Quantity { displacement, velocity, acceleration } quantity;
+    /// rotation: an angle of the displacement state (a body's roll or pitch).
+    enum class Quantity { displacement, rotation, velocity, acceleration } quantity;
     /// recovered: a finite-element row on the recovered bridge's displacement (mode
     /// acceleration on a reduced bridge), read by record(); read() gives the kept modes' B q.
     enum class Source { bridge_axis, unknown, combination, recovered, none } source;
@@ -97,7 +103,10 @@ class Simulation {
     [[nodiscard]] double read(const Vector& u, const Vector& v, const Vector& a) const;
     /// The reading in a row: a recovered probe from `bridge`, the others as read().
     [[nodiscard]] double read(const Vector& u, const Vector& v, const Vector& a, const RecoveredBridge* bridge) const;
+    [[nodiscard]] std::string_view unit() const;  ///< SI, of the quantity
   };
+  /// history.csv's columns with their units, in order: the one list both are read from.
+  [[nodiscard]] std::vector<std::pair<std::string, std::string_view>> history_layout() const;
   void add_probes();
   void add_force_sums();
   [[nodiscard]] RunResult start_result(std::string solver_name) const;
