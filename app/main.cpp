@@ -109,6 +109,9 @@ std::vector<Override> overrides_from(const std::vector<std::string>& sets, const
 int run_command(const RunArguments& args) {
   Scenario scenario = load_scenario(args.scenario, overrides_from(args.sets, args.solver), args.force);
   if (args.amplification) scenario.output.bridge_forces = true;  // the pier-base moments
+  if (args.plot && scenario.output.history == HistoryFile::peaks)
+    throw ScenarioError(fmt::format("{}: output.history = \"peaks\": --plot draws history.csv, which it leaves out",
+                                    args.scenario));
   const Simulation simulation(scenario);
   std::optional<VtkSeries> vtk;
   if (!args.vtk.empty()) vtk.emplace(simulation, VtkOptions{args.vtk, args.vtk_every, args.vtk_scale});
@@ -124,14 +127,17 @@ int run_command(const RunArguments& args) {
   if (const int runs = args.error_estimate ? args.error_estimate : scenario.error_estimate_runs; runs > 0)
     summary["error_estimate"] = estimate_errors(simulation, summary, runs, args.quiet ? nullptr : &std::cerr);
   const auto dir = output_dir(args.out, scenario);
-  write_results(dir, result, summary);
+  write_results(dir, result, summary, scenario.output);
   const std::filesystem::path series = vtk ? vtk->write() : std::filesystem::path();
   if (args.plot) run_plot_script("quicklook.py", dir, "rerun without --plot for the results alone");
   if (!args.quiet) {
     print_summary(std::cout, summary);
     print_error_estimate(std::cout, summary);
-    fmt::print("\nwrote {}/history.csv{} and summary.json{}\n", dir.string(), result.tyres.columns.empty() ? "" : ", tyres.csv",
-               args.plot ? ", quicklook.png" : "");
+    std::vector<std::string> files;
+    for (const auto& [file, units] : summary["column_units"].items()) files.push_back(file);
+    files.push_back("summary.json");
+    if (args.plot) files.push_back("quicklook.png");
+    fmt::print("\nwrote {}/{}\n", dir.string(), fmt::join(files, ", "));
     if (vtk) fmt::print("wrote {} ({} frames, displacements drawn × {:g})\n", series.string(), vtk->frames(), args.vtk_scale);
   }
   return 0;

@@ -121,6 +121,18 @@ nlohmann::ordered_json make_summary(const Simulation& simulation, const RunResul
                        {"nonlinear_iterations", c.nonlinear_iterations},
                        {"failures", c.failures},
                        {"mode_switches", c.mode_switches}};
+  {
+    // Each column's unit, as the simulation defined it: the same names as the files' headers.
+    const auto units_of = [](const History& file) {
+      nlohmann::ordered_json units = nlohmann::ordered_json::object();
+      for (std::size_t j = 0; j < file.columns.size(); ++j) units[file.columns[j]] = file.units.at(j);
+      return units;
+    };
+    const OutputSpec& output = simulation.scenario().output;
+    nlohmann::ordered_json& columns = summary["column_units"] = nlohmann::ordered_json::object();
+    if (output.history == HistoryFile::csv) columns["history.csv"] = units_of(h);
+    if (!result.tyres.columns.empty() && output.tyres) columns["tyres.csv"] = units_of(result.tyres);
+  }
   summary["units"] = {{"uz_max", "m"}, {"uy_max", "m"}, {"az_max", "m/s^2"}, {"ay_max", "m/s^2"}, {"wall_s", "s"},
                       {"sperling_vertical", "-"}, {"sperling_lateral", "-"}, {"aw_vertical", "m/s^2"},
                       {"aw_lateral", "m/s^2"}, {"window_s", "s"}, {"roll_max", "rad"}, {"modes_up_to_hz", "Hz"},
@@ -152,18 +164,24 @@ nlohmann::ordered_json amplification_summary(const Simulation& simulation, const
   return result;
 }
 
-void write_results(const std::filesystem::path& dir, const RunResult& result, const nlohmann::ordered_json& summary) {
+void write_results(const std::filesystem::path& dir, const RunResult& result, const nlohmann::ordered_json& summary,
+                   const OutputSpec& output) {
   std::filesystem::create_directories(dir);
-  write_atomically(dir / "history.csv", [&](std::ostream& out) {
-    const History& h = result.history;
-    fmt::print(out, "{}\n", fmt::join(h.columns, ","));
-    for (const auto& row : h.rows) fmt::print(out, "{:.10g}\n", fmt::join(row, ","));
-  });
-  if (!result.tyres.columns.empty())
+  if (output.history == HistoryFile::csv)
+    write_atomically(dir / "history.csv", [&](std::ostream& out) {
+      const History& h = result.history;
+      fmt::print(out, "{}\n", fmt::join(h.columns, ","));
+      for (const auto& row : h.rows) fmt::print(out, "{:.10g}\n", fmt::join(row, ","));
+    });
+  else
+    std::filesystem::remove(dir / "history.csv");  // an earlier run's
+  if (!result.tyres.columns.empty() && output.tyres)
     write_atomically(dir / "tyres.csv", [&](std::ostream& out) {
       fmt::print(out, "{}\n", fmt::join(result.tyres.columns, ","));
       for (const auto& row : result.tyres.rows) fmt::print(out, "{:.8g}\n", fmt::join(row, ","));
     });
+  else
+    std::filesystem::remove(dir / "tyres.csv");  // an earlier run's, which this one's results would seem to include
   write_atomically(dir / "summary.json", [&](std::ostream& out) { out << summary.dump(2) << '\n'; });
 }
 
@@ -198,8 +216,9 @@ void print_summary(std::ostream& out, const nlohmann::ordered_json& summary) {
     for (const auto& [tyre, values] : summary["tyres"].items())
       if (tyre_force_of(tyre) == TyreForce::radial && values["min_N"].get<double>() < lowest)
         lowest = values["min_N"].get<double>(), which = tyre;
-    fmt::print(out, "\nlowest radial tyre force {:.1f} kN ({}); all tyres in tyres.csv, minima in summary.json\n", lowest / 1e3,
-               which);
+    fmt::print(out, "\nlowest radial tyre force {:.1f} kN ({}); {}\n", lowest / 1e3, which,
+               summary["column_units"].contains("tyres.csv") ? "all tyres in tyres.csv, minima in summary.json"
+                                                             : "every tyre's extremes in summary.json");
   }
   if (!summary["vehicles"].empty()) {
     fmt::print(out, "\n{:<14}{:>14}{:>14}{:>14}{:>14}{:>17}\n", "vehicle", "az_max (m/s2)", "ay_max (m/s2)",

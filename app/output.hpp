@@ -14,9 +14,11 @@ namespace monovbi {
 /// summary.json's content: peak values per probe group and the solver's counters.
 nlohmann::ordered_json make_summary(const Simulation& simulation, const RunResult& result);
 
-/// Writes history.csv and summary.json into dir, each through a temporary file renamed
+/// Writes history.csv and tyres.csv (where the run has tyres) as `output` asks for them (an
+/// earlier run's file that is not asked for is removed) and summary.json into dir, each through a temporary file renamed
 /// into place, so that a reader never sees a half-written file.
-void write_results(const std::filesystem::path& dir, const RunResult& result, const nlohmann::ordered_json& summary);
+void write_results(const std::filesystem::path& dir, const RunResult& result, const nlohmann::ordered_json& summary,
+                   const OutputSpec& output);
 
 /// Per mid-span vertical deflection and pier-base moment (mx, my): the train's peak effect
 /// (the structure's weight taken off) in the run and in the crawl, and their ratio, the

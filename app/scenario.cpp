@@ -973,6 +973,15 @@ void read_output(KeyReader& keys, OutputSpec& output, const BridgeSpec& bridge) 
     if (!forces->is_boolean()) keys.fail("output.bridge_forces", "expected true or false");
     output.bridge_forces = forces->value<bool>().value();
   }
+  if (auto tyres = keys.find("output.tyres")) {
+    if (!tyres->is_boolean()) keys.fail("output.tyres", "expected true or false");
+    output.tyres = tyres->value<bool>().value();
+  }
+  if (auto history = keys.optional_string("output.history")) {
+    if (*history == "csv") output.history = HistoryFile::csv;
+    else if (*history == "peaks") output.history = HistoryFile::peaks;
+    else keys.fail("output.history", "must be \"csv\" or \"peaks\"");
+  }
 }
 
 /// [[output.car_points]] against the train: a car that exists, a point inside its body's

@@ -102,6 +102,9 @@ struct SectionObservation {
   std::array<bool, 6> components{true, true, true, true, true, true};
 };
 
+/// What output.history writes: history.csv, or only the peaks in summary.json.
+enum class HistoryFile { csv, peaks };
+
 struct OutputSpec {
   std::vector<ObservationPoint> points;
   std::vector<SupportObservationPoint> support_points;
@@ -111,6 +114,9 @@ struct OutputSpec {
   std::vector<SectionObservation> sections;
   /// The bearings' reactions and the pier bases' forces and moments as history columns.
   bool bridge_forces = false;
+  /// tyres.csv (output.tyres); summary.json keeps the tyres' extremes either way.
+  bool tyres = true;
+  HistoryFile history = HistoryFile::csv;
   /// How a reduced bridge's forces and sensor displacements are read (output.recovery):
   /// mode acceleration, exact in statics, or the kept modes' displacements, for comparison.
   ForceRecoveryMethod recovery = ForceRecoveryMethod::mode_acceleration;

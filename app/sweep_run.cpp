@@ -123,7 +123,7 @@ CaseOutcome run_case(const SweepDefinition& sweep, const SweepCase& c, const fs:
   try {
     const Simulation simulation(scenario);
     const RunResult result = simulation.run();
-    write_results(partial, result, make_summary(simulation, result));
+    write_results(partial, result, make_summary(simulation, result), scenario.output);
   } catch (const SolverError& e) {
     outcome = {kCaseSolverFailure, describe(e), 0.0};
   }

@@ -82,7 +82,7 @@ void SweepTable::add_summary(SweepRow& row, const nlohmann::ordered_json& summar
       };
   for (const auto& [section, content] : summary.items()) {
     // The bridge model's description (its unknowns, modes) is in each case's summary.json.
-    if (section == "units" || section == "bridge_model") continue;
+    if (section == "units" || section == "column_units" || section == "bridge_model") continue;
     if (section == "scenario") {
       if (content.contains("duration_s")) set(row.metrics, metrics.index("duration_s"), content["duration_s"].get<double>());
     } else if (section == "solver") {
