@@ -25,6 +25,12 @@ void write_atomically(const std::filesystem::path& path, const std::function<voi
   std::filesystem::rename(temporary, path);
 }
 
+/// The row with each −0 made +0, so that a zero is written "0", never "-0" (−0 + 0 = +0).
+std::vector<double> without_negative_zeros(std::vector<double> row) {
+  for (double& x : row) x += 0.0;
+  return row;
+}
+
 }  // namespace
 
 nlohmann::ordered_json make_summary(const Simulation& simulation, const RunResult& result) {
@@ -171,14 +177,14 @@ void write_results(const std::filesystem::path& dir, const RunResult& result, co
     write_atomically(dir / "history.csv", [&](std::ostream& out) {
       const History& h = result.history;
       fmt::print(out, "{}\n", fmt::join(h.columns, ","));
-      for (const auto& row : h.rows) fmt::print(out, "{:.10g}\n", fmt::join(row, ","));
+      for (const auto& row : h.rows) fmt::print(out, "{:.10g}\n", fmt::join(without_negative_zeros(row), ","));
     });
   else
     std::filesystem::remove(dir / "history.csv");  // an earlier run's
   if (!result.tyres.columns.empty() && output.tyres)
     write_atomically(dir / "tyres.csv", [&](std::ostream& out) {
       fmt::print(out, "{}\n", fmt::join(result.tyres.columns, ","));
-      for (const auto& row : result.tyres.rows) fmt::print(out, "{:.8g}\n", fmt::join(row, ","));
+      for (const auto& row : result.tyres.rows) fmt::print(out, "{:.8g}\n", fmt::join(without_negative_zeros(row), ","));
     });
   else
     std::filesystem::remove(dir / "tyres.csv");  // an earlier run's, which this one's results would seem to include

@@ -1,5 +1,5 @@
 // The output files as users script against them (docs/output.md): every column's unit in
-// summary.json, and tyres.csv and history.csv left out on request.
+// summary.json, zeros written without a sign, and tyres.csv left out on request.
 
 #include <unistd.h>
 
@@ -126,6 +126,29 @@ const std::string kStraightRun = "run " + testing::scenario_path("jiaoxin.toml")
                                  " --set alignment.radius=1e12 --set alignment.superelevation=0.0"
                                  " --set irregularity.vertical=none --set irregularity.lateral=none"
                                  " --set output.bridge_forces=true";
+
+/// Whether a CSV text holds a field "-0" (a negative zero as fmt writes it at %g).
+bool has_negative_zero(const std::string& csv) {
+  std::istringstream lines(csv);
+  for (std::string line; std::getline(lines, line);) {
+    std::istringstream fields(line);
+    for (std::string field; std::getline(fields, field, ',');)
+      if (field == "-0") return true;
+  }
+  return false;
+}
+
+TEST(CsvFiles, ZerosAreWrittenWithoutASign) {
+  const fs::path dir = scratch("zeros");
+  const auto o = testing::run_cli(kStraightRun + " --out " + (dir / "out").string(), dir);
+  ASSERT_EQ(o.exit_code, 0) << o.err;
+  for (const char* file : {"history.csv", "tyres.csv"}) {
+    const std::string csv = slurp(dir / "out" / file);
+    ASSERT_FALSE(csv.empty()) << file;
+    EXPECT_FALSE(has_negative_zero(csv)) << file;
+  }
+  fs::remove_all(dir);
+}
 
 // output.tyres = false: no tyres.csv (an earlier run's in the folder removed), the same
 // history.csv, and the tyres' extremes still in summary.json, whose column_units no longer

@@ -39,8 +39,8 @@ def cli_run(scenario, *sets):
 
 
 def same_text(columns, table, spec):
-    """Whether the arrays, each value printed as the CLI prints it (printf's `spec`, e.g. %.10g),
-    are the CSV's text cell for cell; the first difference otherwise."""
+    """Whether the arrays, each value printed as the CLI prints it (printf's `spec`, e.g. %.10g, a
+    -0 as 0), are the CSV's text cell for cell; the first difference otherwise."""
     header, rows = table
     if list(columns) != header:
         return f"columns differ: {list(columns)[:5]}… vs {header[:5]}…"
@@ -49,8 +49,9 @@ def same_text(columns, table, spec):
         if len(values) != len(rows):
             return f"{name}: {len(values)} rows vs {len(rows)}"
         for i, row in enumerate(rows):
-            if spec % values[i] != row[j]:
-                return f"{name} row {i}: {spec % values[i]} vs {row[j]}"
+            text = spec % (values[i] + 0.0)  # -0 + 0 = +0
+            if text != row[j]:
+                return f"{name} row {i}: {text} vs {row[j]}"
     return None
 
 
