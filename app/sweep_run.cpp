@@ -129,7 +129,7 @@ CaseOutcome run_case(const SweepDefinition& sweep, const SweepCase& c, const fs:
     const RunResult result = simulation.run();
     nlohmann::ordered_json summary = make_summary(simulation, result);
     summary["provenance"] = std::move(provenance);
-    write_results(partial, result, summary);
+    write_results(partial, result, summary, scenario.output);
   } catch (const SolverError& e) {
     outcome = {kCaseSolverFailure, describe(e), 0.0};
   }
