@@ -366,19 +366,10 @@ SectionPoint Bridge::axis_point(double s, AxisDirection direction) const {
   return SectionPoint{0.0, 0.0, local.y(), local.z()};
 }
 
-Bridge::SectionToElement Bridge::section_to_element(const Element& element, double xi,
-                                                    const Eigen::Vector3d& section) {
-  if (element.turn_angle == 0.0) return {element.to_local[0] * section, Eigen::Vector3d::Zero()};
-  // Rodrigues: the frame at ξ is the first node's turned by φ = ξ·angle about the axis, so
-  // a vector fixed in it has, in the first node's frame, Q(φ)·v, and d/ds = Q·(ω × v) with
-  // ω = axis·angle/length.
-  const Eigen::Vector3d& a = element.turn_axis;
-  const double phi = xi * element.turn_angle, c = std::cos(phi), sn = std::sin(phi);
-  const auto turned = [&](const Eigen::Vector3d& v) -> Eigen::Vector3d {
-    return c * v + sn * a.cross(v) + (1 - c) * a.dot(v) * a;
-  };
-  const Eigen::Vector3d rate = (element.turn_angle / element.length) * a.cross(section);
-  return {element.to_local[0] * turned(section), element.to_local[0] * turned(rate)};
+Eigen::Matrix3d Bridge::section_axes(const Element& element, double xi) {
+  // The frame at ξ is the first node's turned by ξ·angle about the fixed axis.
+  if (element.turn_angle == 0.0) return element.to_local[0];
+  return element.to_local[0] * Eigen::AngleAxisd(xi * element.turn_angle, element.turn_axis).toRotationMatrix();
 }
 
 Bridge::NodalReading Bridge::nodal_reading(double s, const SectionPoint& point) const {
@@ -411,8 +402,12 @@ void Bridge::local_reading(int e, double xi, const SectionPoint& point, NodalRea
   //   d_x u + d_y v + d_z w + (d_y r_x − d_x r_y) v' + (d_z r_x − d_x r_z) w' + (d_z r_y − d_y r_z) θx,
   // and its slope along the station holds d'·(u + θ × r) + d·(θ × r') as well: d and r turn
   // with the curve.
-  const SectionToElement d = section_to_element(element, xi, {point.direction_x, point.direction_y, point.direction_z});
-  const SectionToElement r = section_to_element(element, xi, {0.0, point.offset_y, point.offset_z});
+  const Eigen::Matrix3d axes = section_axes(element, xi);
+  const Eigen::Vector3d omega = section_turn_rate(element);
+  const Eigen::Vector3d direction{point.direction_x, point.direction_y, point.direction_z};
+  const Eigen::Vector3d offset{0.0, point.offset_y, point.offset_z};
+  const Eigen::Vector3d d = axes * direction, d_rate = axes * omega.cross(direction);
+  const Eigen::Vector3d r = axes * offset, r_rate = axes * omega.cross(offset);
   struct Weights {
     double u, v, w, v_slope, w_slope, twist;
   };
@@ -426,8 +421,8 @@ void Bridge::local_reading(int e, double xi, const SectionPoint& point, NodalRea
                    dir.z() * at.x() - dir.x() * at.z(),
                    dir.z() * at.y() - dir.y() * at.z()};
   };
-  const Weights on = weights(d.vector, r.vector, true);
-  const Weights rate_d = weights(d.rate, r.vector, true), rate_r = weights(d.vector, r.rate, false);
+  const Weights on = weights(d, r, true);
+  const Weights rate_d = weights(d_rate, r, true), rate_r = weights(d, r_rate, false);
   const Weights rate{rate_d.u,
                      rate_d.v,
                      rate_d.w,
@@ -634,13 +629,13 @@ SectionForces Bridge::section_forces(int span, double at, const Vector& u_full, 
     // Behind the section: its resultant, from its virtual work on the element's rigid
     // motions — a force along the direction at the point, a moment from the slope term
     // (the slope of d·(t + ω × x) is d'·(t + ω × x) + d·(ω × x') along the station).
-    const SectionToElement d = section_to_element(
-        element, xi_load, {load.point.direction_x, load.point.direction_y, load.point.direction_z});
+    const Eigen::Matrix3d axes = section_axes(element, xi_load);
+    const Eigen::Vector3d direction{load.point.direction_x, load.point.direction_y, load.point.direction_z};
+    const Eigen::Vector3d d = axes * direction, d_rate = axes * section_turn_rate(element).cross(direction);
     const Eigen::Vector3d at_point =
-        Eigen::Vector3d{xi_load * element.chord, 0.0, 0.0} +
-        section_to_element(element, xi_load, {0.0, load.point.offset_y, load.point.offset_z}).vector;
-    const Eigen::Vector3d turning_axis = Eigen::Vector3d::UnitX().cross(d.vector) * (element.chord / element.length);
-    const Eigen::Vector3d load_force = load.along * d.vector + load.turning * d.rate;
+        Eigen::Vector3d{xi_load * element.chord, 0.0, 0.0} + axes * Eigen::Vector3d{0.0, load.point.offset_y, load.point.offset_z};
+    const Eigen::Vector3d turning_axis = Eigen::Vector3d::UnitX().cross(d) * (element.chord / element.length);
+    const Eigen::Vector3d load_force = load.along * d + load.turning * d_rate;
     force += load_force;
     moment += (at_point - section).cross(load_force) + load.turning * turning_axis;
   }
@@ -648,10 +643,8 @@ SectionForces Bridge::section_forces(int span, double at, const Vector& u_full, 
   moment += node_moment + (-section).cross(node_force);
   // The part behind the section is in equilibrium under these and the section's forces,
   // given in the section frame (the element's turned back by the curve at the section).
-  Eigen::Matrix3d section_axes;  // columns: the section frame's axes in the element's
-  for (int i = 0; i < 3; ++i)
-    section_axes.col(i) = section_to_element(element, xi, Eigen::Vector3d::Unit(i)).vector;
-  return {-(section_axes.transpose() * force), -(section_axes.transpose() * moment)};
+  const Eigen::Matrix3d axes = section_axes(element, xi);
+  return {-(axes.transpose() * force), -(axes.transpose() * moment)};
 }
 
 Eigen::Vector3d Bridge::resultant(const Vector& f_full) const {

@@ -284,14 +284,15 @@ class Bridge {
     Eigen::Vector3d turn_axis = Eigen::Vector3d::UnitZ();
     double turn_angle = 0.0;  // rad
   };
-  /// A section-frame vector (the track's frame at ξ ∈ [0, 1] of a girder element) in the
-  /// element's frame, and its rate along the station (1/m): what turning the frame with the
-  /// curve does to a direction fixed in it.
-  struct SectionToElement {
-    Eigen::Vector3d vector, rate;
-  };
-  [[nodiscard]] static SectionToElement section_to_element(const Element& element, double xi,
-                                                           const Eigen::Vector3d& section);
+  /// The section frame at ξ ∈ [0, 1] of a girder element (the track's frame there) in the
+  /// element's: its columns are the section's axes in element components, so a section-frame
+  /// vector v reads P·v in the chord's frame.
+  [[nodiscard]] static Eigen::Matrix3d section_axes(const Element& element, double xi);
+  /// The section frame's rotation per metre of station, in its own components: a vector v
+  /// fixed in it changes along the station by P·(ω × v) in the chord's frame.
+  [[nodiscard]] static Eigen::Vector3d section_turn_rate(const Element& element) {
+    return (element.turn_angle / element.length) * element.turn_axis;
+  }
   /// A girder end tied to a pier top: which of its DOFs, to which node, at which offset.
   struct Tie {
     int slave, master;
