@@ -82,8 +82,12 @@ std::optional<std::pair<std::string, const toml::node*>> first_unknown_key(const
 }
 
 std::optional<double> number_value(const toml::node* node) {
-  if (!node || !node->is_number()) return std::nullopt;
-  return node->value<double>();
+  if (!node) return std::nullopt;
+  // toml++ declines an integer that a double cannot hold exactly; a number it is all the same,
+  // and the range checks that follow reject it with its key.
+  if (const auto* integer = node->as_integer()) return static_cast<double>(integer->get());
+  if (const auto* floating = node->as_floating_point()) return floating->get();
+  return std::nullopt;
 }
 
 std::optional<std::int64_t> integer_value(const toml::node* node) {

@@ -211,10 +211,13 @@ std::pair<double, double> number_pair(const toml::table& table, const std::strin
                                       const std::string& where) {
   const toml::node& node = *table.get(key);
   const toml::array* array = node.as_array();
-  auto finite = [&](std::size_t i) { return array->get(i)->is_number() && std::isfinite(array->get(i)->value<double>().value()); };
+  auto finite = [&](std::size_t i) {
+    const auto value = number_value(array->get(i));
+    return value && std::isfinite(*value);
+  };
   if (!array || array->size() != 2 || !finite(0) || !finite(1))
     fail_case_key(file, where, key, node, "expected two finite numbers [low, high]");
-  return {array->get(0)->value<double>().value(), array->get(1)->value<double>().value()};
+  return {*number_value(array->get(0)), *number_value(array->get(1))};
 }
 
 }  // namespace

@@ -88,9 +88,9 @@ class KeyReader {
   std::optional<double> optional_number_or_infinity(const std::string& key, const char* unit) {
     const toml::node* node = find(key);
     if (!node) return std::nullopt;
-    if (!node->is_number() || std::isnan(node->value<double>().value()))
-      fail(key, fmt::format("expected a number ({}) or inf", unit));
-    return node->value<double>().value();
+    const auto value = number_value(node);
+    if (!value || std::isnan(*value)) fail(key, fmt::format("expected a number ({}) or inf", unit));
+    return value;
   }
 
   /// The array of tables at key (each one's keys are checked by the caller), or nullopt.
@@ -128,9 +128,9 @@ class KeyReader {
     if (!array) fail(key, fmt::format("expected an array of numbers ({})", unit));
     std::vector<double> values;
     for (const toml::node& item : *array) {
-      if (!item.is_number() || !std::isfinite(item.value<double>().value()))
-        fail(key, fmt::format("expected an array of finite numbers ({})", unit));
-      values.push_back(item.value<double>().value());
+      const auto value = number_value(&item);
+      if (!value || !std::isfinite(*value)) fail(key, fmt::format("expected an array of finite numbers ({})", unit));
+      values.push_back(*value);
     }
     return values;
   }
@@ -339,8 +339,11 @@ void read_bridge(KeyReader& keys, BridgeSpec& bridge) {
   const auto spans = keys.optional_numbers("bridge.spans", "m");
   if (!spans) keys.fail("bridge.spans", "missing (required, array of span lengths in m)");
   if (spans->empty()) keys.fail("bridge.spans", "needs at least one span");
+  // The upper bound is well beyond any span built (the longest, 2023 m); a larger one is a typo.
+  constexpr double longest_span = 5000.0;
   for (double L : *spans)
-    if (L <= 0.0) keys.fail("bridge.spans", "every span length must be positive (m)");
+    if (L <= 0.0 || L > longest_span)
+      keys.fail("bridge.spans", fmt::format("every span length must be positive and at most {:.0f} m", longest_span));
   bridge.spans = *spans;
 
   if (auto n = keys.optional_integer("bridge.elements_per_span")) {
@@ -639,8 +642,8 @@ AlignmentSegmentSpec read_segment(KeyReader& keys, const std::string& key, const
   };
   auto number = [&](const char* field) -> std::optional<double> {
     if (!table.contains(field)) return std::nullopt;
-    const auto value = table[field].value<double>();
-    if (!table[field].is_number() || !value || std::isnan(*value)) keys.fail(key, fmt::format("{} must be a number", field));
+    const auto value = number_value(table.get(field));
+    if (!value || std::isnan(*value)) keys.fail(key, fmt::format("{} must be a number", field));
     return value;
   };
   const auto kind = text("kind");
