@@ -369,25 +369,34 @@ void read_bridge(KeyReader& keys, BridgeSpec& bridge) {
   }
 }
 
-void read_reduction(KeyReader& keys, Scenario& scenario) {
-  const std::string kind = keys.optional_string("bridge.reduction").value_or("none");
-  if (kind != "none" && kind != "modal") keys.fail("bridge.reduction", "must be \"none\" or \"modal\"");
+/// bridge.reduction and its keys, read with the bridge; `modal` is unset when the file leaves
+/// the choice to the vehicle type's built-in default.
+struct ReductionChoice {
+  std::optional<bool> modal;
+  ReductionSpec spec;
+};
+
+ReductionChoice read_reduction(KeyReader& keys, bool rigid_bridge) {
+  ReductionChoice choice;
+  if (const auto kind = keys.optional_string("bridge.reduction")) {
+    if (*kind != "none" && *kind != "modal") keys.fail("bridge.reduction", "must be \"none\" or \"modal\"");
+    choice.modal = *kind == "modal";
+  }
   const auto cutoff = keys.optional_number("bridge.modes_up_to", "Hz");
   const auto points = keys.optional_integer("bridge.correction_points");
-  if (kind == "modal" && scenario.rigid_bridge)
+  if (choice.modal.value_or(false) && rigid_bridge)
     keys.fail("bridge.reduction", "a rigid bridge (bridge.rigid = true) has nothing to reduce");
-  ReductionSpec spec;
   if (cutoff) {
     if (!(*cutoff > 0.0) || !std::isfinite(*cutoff)) keys.fail("bridge.modes_up_to", "must be a positive frequency (Hz)");
-    spec.modes_up_to = *cutoff;
+    choice.spec.modes_up_to = *cutoff;
   }
   if (points) {
     if (*points < 0 || *points > 50) keys.fail("bridge.correction_points", "must be an integer from 0 to 50");
-    spec.correction_points = static_cast<int>(*points);
+    choice.spec.correction_points = static_cast<int>(*points);
   }
   // With "none" the reduction's keys are checked but unused, so that a scenario written for
   // the reduced bridge runs the finite-element one with only bridge.reduction = "none".
-  if (kind == "modal") scenario.reduction = spec;
+  return choice;
 }
 
 void read_span_window(KeyReader& keys, SpanWindow& window) {
@@ -1104,6 +1113,23 @@ void check_limits(KeyReader& keys, const Scenario& scenario, bool allow_large_ou
 
 }  // namespace
 
+BuiltInDefaults built_in_defaults(VehicleType type) {
+  switch (type) {
+    // The train: the fastest setting at ≤ 1 % peak error on the girder and car-body
+    // accelerations (docs/benchmarks.md, "Work–precision: the default scenario"), on the
+    // bridge reduced to 200 Hz with one correction station per span, within 1 % of the
+    // finite-element bridge over the 69 cases of docs/validation.md.
+    case VehicleType::monorail: return {"newmark-staggered", 1e-3, true};
+    // The sprung mass: the fastest at ≤ 1 % damped, raw (docs/benchmarks.md, "Work–precision:
+    // the Yang & Yau sprung mass"); no study chose a reduction for it.
+    case VehicleType::sprung_mass: return {"newmark-staggered", 5e-4, false};
+    // A moving force has no study of its own: Newmark's average acceleration at the
+    // paper's step, on the finite-element bridge.
+    case VehicleType::moving_force: return {"newmark", 1e-4, false};
+  }
+  throw std::logic_error("unknown vehicle type");
+}
+
 Override parse_override(const std::string& assignment) {
   const auto eq = assignment.find('=');
   if (eq == std::string::npos || eq == 0)
@@ -1152,13 +1178,14 @@ Scenario load_scenario(toml::table root, const std::filesystem::path& file, cons
       scenario.name == "..")
     keys.fail("name", "must be a non-empty name usable as a folder (no slashes)");
   keys.reject_unknown_values_at_root({"bridge", "alignment", "vehicle", "solver", "output", "irregularity"});
+  ReductionChoice reduction;
   stage("bridge", [&] {
     read_bridge(keys, scenario.bridge);
     if (auto rigid = keys.find("bridge.rigid")) {
       if (!rigid->is_boolean()) keys.fail("bridge.rigid", "expected true or false");
       scenario.rigid_bridge = rigid->value<bool>().value();
     }
-    read_reduction(keys, scenario);
+    reduction = read_reduction(keys, scenario.rigid_bridge);
     read_span_window(keys, scenario.spans_modelled);
   });
   stage("alignment", [&] { read_alignment(keys, scenario.bridge); });
@@ -1175,7 +1202,11 @@ Scenario load_scenario(toml::table root, const std::filesystem::path& file, cons
                                 "(bridge.section.depth)", *monorail_parameter(car, name), scenario.bridge.outline.depth));
     }
   });
+  const BuiltInDefaults defaults = built_in_defaults(scenario.vehicle.type);
+  if (reduction.modal.value_or(defaults.reduced_bridge && !scenario.rigid_bridge)) scenario.reduction = reduction.spec;
   stage("solver", [&] {
+    scenario.solver.name = defaults.solver;
+    scenario.solver.dt = defaults.dt;
     read_solver(keys, scenario.solver);
     scenario.error_estimate_runs = read_error_estimate(keys);
   });

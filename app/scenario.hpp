@@ -152,13 +152,23 @@ struct SpanWindow {
   int beyond_reach = 6;  ///< spans kept after the last one reached
 };
 
+/// What a scenario gets for the solver and bridge settings it leaves out, by vehicle type:
+/// the settings the studies chose (docs/scenario.md, "Built-in defaults"), so that a file
+/// without `[solver]` or `bridge.reduction` runs as the shipped scenarios do.
+struct BuiltInDefaults {
+  std::string solver;    ///< solver.name
+  double dt;             ///< s, solver.dt (the Newmark family)
+  bool reduced_bridge;   ///< bridge.reduction = "modal" (with ReductionSpec's cutoff) rather than "none"
+};
+[[nodiscard]] BuiltInDefaults built_in_defaults(VehicleType type);
+
 struct Scenario {
   std::filesystem::path file;
   std::string name;
   BridgeSpec bridge;
   bool rigid_bridge = false;  ///< bridge.rigid: tyres on a rigid track (vehicle-only studies)
   /// bridge.reduction = "modal": the bridge in modal coordinates with static correction
-  /// (unset: "none", the finite-element model).
+  /// (unset: "none", the finite-element model). Not given, it follows built_in_defaults.
   std::optional<ReductionSpec> reduction;
   /// bridge.spans_modelled, bridge.spans_beyond_reach: which spans the run's model holds.
   SpanWindow spans_modelled;
