@@ -90,15 +90,29 @@ std::string file_fnv1a64_hex(const std::filesystem::path& file) {
   return fnv1a64_hex(bytes);
 }
 
-nlohmann::ordered_json provenance_of(const Scenario& scenario, const std::vector<std::string>& overrides) {
+namespace {
+
+nlohmann::ordered_json provenance(const Scenario& scenario, nlohmann::ordered_json file, const std::string& hash,
+                                  const std::vector<std::string>& overrides) {
   return {{"program", "monovbi"},
           {"version", program_version()},
           {"commit", source_commit()},
-          {"scenario_file", scenario.file.string()},
-          {"scenario_fnv1a64", file_fnv1a64_hex(scenario.file)},
+          {"scenario_file", std::move(file)},
+          {"scenario_fnv1a64", hash},
           {"overrides", overrides},
           {"solver", solver_settings(scenario.solver, scenario.output.rate)},
           {"bridge", bridge_settings(scenario)}};
+}
+
+}  // namespace
+
+nlohmann::ordered_json provenance_of(const Scenario& scenario, const std::vector<std::string>& overrides) {
+  return provenance(scenario, scenario.file.string(), file_fnv1a64_hex(scenario.file), overrides);
+}
+
+nlohmann::ordered_json provenance_of_tables(const Scenario& scenario, std::string_view toml_text,
+                                            const std::vector<std::string>& overrides) {
+  return provenance(scenario, nullptr, fnv1a64_hex(toml_text), overrides);
 }
 
 }  // namespace monovbi

@@ -35,4 +35,9 @@ namespace monovbi {
 /// them (--set, a sweep's fixed keys and case values), in order.
 [[nodiscard]] nlohmann::ordered_json provenance_of(const Scenario& scenario, const std::vector<std::string>& overrides);
 
+/// The same for a scenario read from tables in memory rather than a file (the Python
+/// module's dict): `scenario_file` null, the hash that of the tables' TOML text.
+[[nodiscard]] nlohmann::ordered_json provenance_of_tables(const Scenario& scenario, std::string_view toml_text,
+                                                          const std::vector<std::string>& overrides);
+
 }  // namespace monovbi

@@ -22,6 +22,7 @@
 #include "analysis/signal.hpp"
 #include "app/error_estimate.hpp"
 #include "app/output.hpp"
+#include "app/provenance.hpp"
 #include "app/scenario.hpp"
 #include "app/scenario_table.hpp"
 #include "app/simulation.hpp"
@@ -144,10 +145,20 @@ py::dict counters_of(const SolverCounters& c, const std::string& name) {
 }
 
 /// `monovbi run` without its files: the run, summary.json's content and (runs > 0) the
-/// error estimate; `progress` prints what the command prints.
-py::dict run(const Scenario& scenario, int error_estimate_runs, bool progress) {
+/// error estimate; `progress` prints what the command prints. `sets` are the overrides as
+/// given and `tables` the dict the scenario was read from (None: its file), for the provenance.
+py::dict run(const Scenario& scenario, int error_estimate_runs, bool progress, const std::vector<std::string>& sets,
+             const std::optional<py::dict>& tables) {
   std::optional<RunResult> result;
   nlohmann::ordered_json summary;
+  nlohmann::ordered_json provenance;
+  if (tables) {
+    std::ostringstream text;
+    text << toml::toml_formatter(to_table(*tables, ""));
+    provenance = provenance_of_tables(scenario, text.str(), sets);
+  } else {
+    provenance = provenance_of(scenario, sets);
+  }
   {
     py::gil_scoped_release release;  // touches no Python object
     const Simulation simulation(scenario);
@@ -161,6 +172,7 @@ py::dict run(const Scenario& scenario, int error_estimate_runs, bool progress) {
       std::cout.flush();
     }
   }
+  summary["provenance"] = std::move(provenance);
   py::dict out;
   out["history"] = columns_of(result->history);
   out["tyres"] = columns_of(result->tyres);
@@ -364,7 +376,8 @@ PYBIND11_MODULE(_monovbi, m) {
           return load_scenario(to_table(dict, ""), file, parse_overrides(sets), force);
         },
         py::arg("table"), py::arg("file"), py::arg("sets"), py::arg("force"));
-  m.def("run", &run, py::arg("scenario"), py::arg("error_estimate"), py::arg("progress"));
+  m.def("run", &run, py::arg("scenario"), py::arg("error_estimate"), py::arg("progress"), py::arg("sets"),
+        py::arg("tables"));
   m.def("modes", &modes, py::arg("scenario"), py::arg("count"), py::arg("vehicle"));
   m.def("irregularity", &irregularity, py::arg("scenario"), py::arg("spacing"));
   m.def("sweep", &sweep, py::arg("file"), py::arg("out"), py::arg("jobs"), py::arg("resume"), py::arg("progress"));

@@ -74,3 +74,11 @@ endif()
 add_test(NAME SourceTree.NoOutsideReferences
          COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/check_no_outside_refs.cmake)
 set_tests_properties(SourceTree.NoOutsideReferences PROPERTIES LABELS fast)
+
+# Every timing quoted in the README and docs names its date and commit (scripts/check_dated_timings.py),
+# and the check itself finds an undated one (tests/docs/test_dated_timings.py).
+add_test(NAME Docs.TimingsCarryADateAndACommit
+         COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/check_dated_timings.py ${PROJECT_SOURCE_DIR})
+add_test(NAME Docs.TimingCheckFindsUndatedTimings
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/docs/test_dated_timings.py)
+set_tests_properties(Docs.TimingsCarryADateAndACommit Docs.TimingCheckFindsUndatedTimings PROPERTIES LABELS fast)

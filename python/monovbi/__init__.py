@@ -147,7 +147,8 @@ def run(scenario, solver=None, progress=False, error_estimate=0):
         scenario = scenario.with_overrides([f"solver.name={_toml(str(solver))}"])
     if error_estimate not in (0, 2, 3):
         raise ScenarioError(f"error_estimate {error_estimate}: expected 2 or 3 (0: as the scenario)")
-    return Result(_monovbi.run(scenario._native, error_estimate, bool(progress)))
+    tables = scenario._source if isinstance(scenario._source, dict) else None
+    return Result(_monovbi.run(scenario._native, error_estimate, bool(progress), scenario._sets, tables))
 
 
 def modes(scenario, count=12, vehicle=False):

@@ -56,11 +56,9 @@ def same_text(columns, table, spec):
 
 
 def without_wall_time(summary):
-    """The summary without what differs between two equal runs: the wall times, and the
-    command's provenance, which the module's in-memory summary has not (docs/python.md)."""
+    """The summary without what differs between two equal runs: the wall times."""
     summary = json.loads(json.dumps(summary))
     summary["solver"].pop("wall_s", None)
-    summary.pop("provenance", None)
     for run in summary.get("error_estimate", {}).get("runs", []):
         run.pop("wall_s", None)
     return summary

@@ -1,5 +1,6 @@
 """The module's runs equal the command's bit for bit: history and tyres printed as the CLI
-prints them equal its CSV text, and the summary equals summary.json (but for the wall time)."""
+prints them equal its CSV text, and the summary equals summary.json (but for the wall time),
+provenance included."""
 
 import sys
 
@@ -48,6 +49,14 @@ from_dict = monovbi.run(monovbi.load(tables, overrides={"output.duration": 0.3})
 from_file = monovbi.run(monovbi.load("scenarios/jiaoxin.toml", overrides={"output.duration": 0.3}))
 if any(from_dict.history[c].tolist() != from_file.history[c].tolist() for c in from_file.history):
     failures.append("the scenario as a dict runs otherwise than from its file")
+# Its provenance names no file, and hashes the tables instead.
+dict_provenance, file_provenance = from_dict.summary["provenance"], from_file.summary["provenance"]
+if dict_provenance["scenario_file"] is not None or len(dict_provenance["scenario_fnv1a64"]) != 16:
+    failures.append(f"a dict's provenance: {dict_provenance}")
+if (dict_provenance["overrides"] != ["output.duration=0.3"]
+        or {k: v for k, v in dict_provenance.items() if k not in ("scenario_file", "scenario_fnv1a64")}
+        != {k: v for k, v in file_provenance.items() if k not in ("scenario_file", "scenario_fnv1a64")}):
+    failures.append("a dict's provenance differs from its file's beyond the file and its hash")
 
 # run(solver=...) is --solver.
 history, _, summary = cli_run("scenarios/yang-yau.toml", "solver.name=newmark")
