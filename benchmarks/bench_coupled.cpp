@@ -1,7 +1,9 @@
 // Google Benchmark micro-benchmarks of what one time step of the coupled train–bridge
 // system costs, on the default scenario (scenarios/jiaoxin.toml: 3 curved 20 m spans on
 // piers, irregularity-2) with 1 and 4 cars, and with 4 cars on 30 and 100 spans (the same
-// span, section and piers; the arc follows the bridge): CoupledSystem::residual, tangent,
+// span, section and piers; the arc follows the bridge), all on the finite-element bridge
+// (a reduced bridge of 100 spans would keep more coordinates than a reduction may):
+// CoupledSystem::residual, tangent,
 // interaction_forces, switching_functions (unilateral tyres), and KLU's symbolic analysis,
 // numeric factorization (fresh and with reused pivots) and solve of the Newton matrix.
 //
@@ -37,7 +39,8 @@ constexpr double kTime = 4.0;  // s
 // analysis the fit would run (O(n³): hours at 100 spans). Filled from the 3-span model.
 std::array<double, 2> three_span_damping_hz() {
   static const std::array<double, 2> hz = [] {
-    const Simulation sim(load_scenario(MONOVBI_SOURCE_DIR "/scenarios/jiaoxin.toml"));
+    const Simulation sim(load_scenario(MONOVBI_SOURCE_DIR "/scenarios/jiaoxin.toml",
+                                       {parse_override("bridge.reduction=\"none\"")}));
     return sim.system().bridge().damping_frequencies();
   }();
   return hz;
@@ -48,7 +51,8 @@ const Simulation& simulation(int cars, int spans, bool unilateral = false) {
   static std::map<std::tuple<int, int, bool>, std::unique_ptr<Simulation>> cache;
   auto& slot = cache[{cars, spans, unilateral}];
   if (!slot) {
-    std::vector<Override> sets{parse_override("vehicle.cars=" + std::to_string(cars))};
+    std::vector<Override> sets{parse_override("vehicle.cars=" + std::to_string(cars)),
+                               parse_override("bridge.reduction=\"none\"")};
     if (unilateral) sets.push_back(parse_override("vehicle.unilateral_tyres=true"));
     if (spans != 3) {
       std::string list = "[";
