@@ -20,25 +20,43 @@ fi
 
 bash scripts/setup.sh
 cmake -S . -B build-fuzz -G Ninja -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ \
-      -DCMAKE_BUILD_TYPE=Fuzz -DCMAKE_CXX_FLAGS_FUZZ="-O1 -g" -DCMAKE_C_FLAGS_FUZZ="-O1 -g" \
+      -DCMAKE_BUILD_TYPE=Fuzz -DCMAKE_CXX_FLAGS_FUZZ="-O1 -g1" -DCMAKE_C_FLAGS_FUZZ="-O1 -g1" \
       -DMONOVBI_FUZZ=ON -DMONOVBI_BUILD_TESTS=OFF -DMONOVBI_BUILD_BENCHMARKS=OFF -DMONOVBI_MPI=OFF >/dev/null
 cmake --build build-fuzz --parallel "${MONOVBI_JOBS:-$(nproc)}" --target "${targets[@]}"
 
 export ASAN_OPTIONS=detect_leaks=1:allocator_may_return_null=1
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
-failed=()
-for target in "${targets[@]}"; do
-  corpus=build-fuzz/corpus/$target findings=build-fuzz/findings/$target
+
+# One target's run; its exit status is the verdict. Each libFuzzer process uses one core, so
+# as many targets run at once as there are cores (MONOVBI_JOBS), each for the full time.
+fuzz_one() {
+  local target=$1 corpus=build-fuzz/corpus/$1 findings=build-fuzz/findings/$1
   mkdir -p "$corpus" "$findings"
-  echo "fuzz: $target for ${seconds} s" >&2
-  if ! build-fuzz/fuzz/"$target" "$corpus" "fuzz/corpus/$target" -max_total_time="$seconds" -timeout=10 \
-       -rss_limit_mb=2048 -max_len=8192 -print_final_stats=1 -artifact_prefix="$findings/" \
-       >"build-fuzz/$target.log" 2>&1; then
-    tail -n 40 "build-fuzz/$target.log" >&2
-    failed+=("$target")
+  build-fuzz/fuzz/"$target" "$corpus" "fuzz/corpus/$target" -max_total_time="$seconds" -timeout=10 \
+    -rss_limit_mb=2048 -max_len=8192 -print_final_stats=1 -artifact_prefix="$findings/" \
+    >"build-fuzz/$target.log" 2>&1
+}
+report() {  # target, exit status
+  if (($2 != 0)); then
+    echo "fuzz: $1 FAILED:" >&2
+    tail -n 40 "build-fuzz/$1.log" >&2
+    failed+=("$1")
   else
-    grep -E '^stat::number_of_executed_units|^Done' "build-fuzz/$target.log" | tr '\n' ' ' >&2; echo >&2
+    echo -n "fuzz: $1: " >&2
+    grep -E '^stat::number_of_executed_units|^Done' "build-fuzz/$1.log" | tr '\n' ' ' >&2; echo >&2
   fi
+}
+failed=()
+parallel=${MONOVBI_JOBS:-$(nproc)}
+for ((first = 0; first < ${#targets[@]}; first += parallel)); do
+  batch=("${targets[@]:first:parallel}") pids=()
+  echo "fuzz: ${batch[*]} for ${seconds} s" >&2
+  for target in "${batch[@]}"; do fuzz_one "$target" & pids+=($!); done
+  for i in "${!batch[@]}"; do
+    status=0
+    wait "${pids[$i]}" || status=$?
+    report "${batch[$i]}" "$status"
+  done
 done
 if ((${#failed[@]})); then
   echo "fuzz: FAILED: ${failed[*]} (inputs in build-fuzz/findings/)" >&2
