@@ -229,6 +229,7 @@ Simulation::Simulation(const Scenario& scenario) : scenario_(scenario) {
   recovered_probes_ = std::any_of(probes_.begin(), probes_.end(),
                                   [](const Probe& probe) { return probe.source == Probe::Source::recovered; });
   add_force_sums();
+  add_travel_probes();
   if (scenario.output.bridge_forces || !scenario.output.sections.empty())
     bridge_forces_ = std::make_unique<const BridgeForces>(*bridge_, recovery_, reported_spans_,
                                                           scenario.output.bridge_forces, scenario.output.sections);
@@ -353,6 +354,24 @@ void Simulation::add_probes() {
         probes_.push_back(std::move(probe));
       }
   }
+}
+
+void Simulation::add_travel_probes() {
+  if (scenario_.vehicle.type != VehicleType::monorail) return;
+  const Index v0 = system_->vehicle_begin();
+  const std::vector<MonorailCarParameters> cars = monorail_cars(scenario_.vehicle);
+  const auto probe = [&](std::string name, Probe::Quantity quantity, const std::vector<std::pair<Index, double>>& local) {
+    Probe reading{std::move(name), quantity, Probe::Source::combination};
+    for (auto [i, w] : local) reading.weights.push_back({v0 + i, w});
+    travel_probes_.push_back(std::move(reading));
+  };
+  for (int car = 0; car < static_cast<int>(cars.size()); ++car)
+    for (int bogie = 0; bogie < 2; ++bogie) {
+      const SecondaryTravel travel = monorail_secondary_travel(cars[static_cast<std::size_t>(car)], car, bogie);
+      const std::string name = BogieId{car + 1, bogie + 1}.name();
+      probe(name + ".lateral_travel", Probe::Quantity::displacement, travel.lateral);
+      probe(name + ".roll_travel", Probe::Quantity::rotation, travel.roll);
+    }
 }
 
 std::vector<std::string> Simulation::probe_columns() const {
@@ -533,6 +552,9 @@ void Simulation::record(const CoupledSystem& system, double t, const Vector& u, 
   }
   if (bridge_forces_) bridge_forces_->read(recovered, row);
   result.history.rows.push_back(std::move(row));
+  for (std::size_t j = 0; j < travel_probes_.size(); ++j)
+    if (const double value = travel_probes_[j].read(u, v, a); std::abs(value) > std::abs(result.suspension_travel[j].value))
+      result.suspension_travel[j].value = value, result.suspension_travel[j].time = t;
 }
 
 RunResult Simulation::start_result(std::string solver_name) const {
@@ -547,6 +569,8 @@ RunResult Simulation::start_result(std::string solver_name) const {
     result.tyres.units.assign(result.tyres.columns.size(), std::string(si::newton));
     result.tyres.units.front() = si::second;
   }
+  for (const Probe& probe : travel_probes_)
+    result.suspension_travel.push_back({probe.column, std::string(probe.unit()), 0.0, 0.0});
   return result;
 }
 

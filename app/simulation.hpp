@@ -27,11 +27,23 @@ struct History {
   [[nodiscard]] double max_abs(const std::string& name) const;
 };
 
+/// The largest |value| over the run of a quantity read at every output time but written to
+/// no file, with its sign and time.
+struct Peak {
+  std::string name;
+  std::string unit;   ///< SI (si_units.hpp)
+  double value = 0.0; ///< the reading of largest |value|
+  double time = 0.0;  ///< s, when it was read (the first time, on a tie)
+};
+
 struct RunResult {
   History history;
   /// Contact (tyre) forces, N, compression positive: columns "t" and one per named contact;
   /// empty for the validation vehicles.
   History tyres;
+  /// Monorail: per bogie, its secondary suspension's lateral travel and relative roll
+  /// ("car1.bogie1.lateral_travel", ".roll_travel"); empty for the validation vehicles.
+  std::vector<Peak> suspension_travel;
   SolverCounters counters;
   std::string solver_name;
 };
@@ -108,6 +120,7 @@ class Simulation {
   /// history.csv's columns with their units, in order: the one list both are read from.
   [[nodiscard]] std::vector<std::pair<std::string, std::string_view>> history_layout() const;
   void add_probes();
+  void add_travel_probes();
   void add_force_sums();
   [[nodiscard]] RunResult start_result(std::string solver_name) const;
   /// One history row (and tyres row) of `system` (this one's, or the crawl's) at time t.
@@ -123,6 +136,8 @@ class Simulation {
   std::shared_ptr<const TrackIrregularity> irregularity_;
   std::unique_ptr<CoupledSystem> system_;
   std::vector<Probe> probes_;
+  /// RunResult::suspension_travel's readings, in its order.
+  std::vector<Probe> travel_probes_;
   /// A history column summing tyre forces: (interaction force index, sign) terms.
   struct ForceSum {
     std::string column;

@@ -104,6 +104,21 @@ VehicleBody::Point monorail_body_point(const MonorailCarParameters& p, int car, 
   return point;
 }
 
+SecondaryTravel monorail_secondary_travel(const MonorailCarParameters& p, int car, int bogie) {
+  const Index body = monorail_body_dof(car, 0), frame = monorail_bogie_dof(car, bogie, 0);
+  const double x = bogie == 0 ? p.bogie_half_distance : -p.bogie_half_distance;  // from the body CG, forward
+  // The air springs' seat height, from each one's centre of gravity, as the springs see it.
+  const auto on_body = point_weights(x, 0.0, p.air_spring_height - p.body_cg_height, 1, 0);
+  const auto on_bogie = point_weights(0.0, 0.0, p.air_spring_height - p.bogie_cg_height, 1, 0);
+  SecondaryTravel travel;
+  for (int d = 0; d < 5; ++d) {
+    if (on_body[d] != 0.0) travel.lateral.push_back({body + d, on_body[d]});
+    if (on_bogie[d] != 0.0) travel.lateral.push_back({frame + d, -on_bogie[d]});
+  }
+  travel.roll = {{body + kRoll, 1.0}, {frame + kRoll, -1.0}};
+  return travel;
+}
+
 namespace {
 
 struct TrainBuilder {

@@ -114,4 +114,14 @@ VehicleBody::Point monorail_body_point(const MonorailCarParameters& car_paramete
   return car * kMonorailDofsPerCar + (bogie == 0 ? kFrontBogie : kRearBogie) + dof;
 }
 
+/// The secondary suspension's travel over bogie `bogie` (0 front, 1 rear) of car `car`
+/// (0-based), as weights over the vehicle's unknowns: the body's lateral displacement
+/// relative to the bogie at the air springs' height above the bogie's centre (m, toward +y),
+/// and the body's roll relative to the bogie's (rad, positive lifting +y). Zero at the
+/// static equilibrium on a rigid, smooth track, as the unknowns are.
+struct SecondaryTravel {
+  std::vector<std::pair<Index, double>> lateral, roll;
+};
+SecondaryTravel monorail_secondary_travel(const MonorailCarParameters& car_parameters, int car, int bogie);
+
 }  // namespace monovbi
