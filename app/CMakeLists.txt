@@ -1,7 +1,7 @@
 # The monovbi command: scenario files in, the output contract out.
 add_library(monovbi_app data_directory.cpp input_keys.cpp scenario.cpp simulation.cpp studies.cpp output.cpp comfort_summary.cpp measured.cpp validate.cpp error_estimate.cpp history_check.cpp bridge_forces.cpp
   sweep.cpp sweep_table.cpp sweep_run.cpp sweep_processes.cpp
-  progress_line.cpp vtk_writer.cpp provenance.cpp)
+  progress_line.cpp vtk_writer.cpp provenance.cpp range_checks.cpp)
 monovbi_layer(monovbi_app app app)
 # The closed forms that `monovbi validate` checks against (validation/closed_forms/).
 target_include_directories(monovbi_app PRIVATE ${PROJECT_SOURCE_DIR})

@@ -20,6 +20,7 @@
 #include "app/output.hpp"
 #include "app/progress_line.hpp"
 #include "app/provenance.hpp"
+#include "app/range_checks.hpp"
 #include "app/scenario.hpp"
 #include "app/simulation.hpp"
 #include "app/studies.hpp"
@@ -150,7 +151,9 @@ int run_command(const RunArguments& args) {
     if (args.plot) files.push_back("quicklook.png");
     fmt::print("\nwrote {}/{}\n", dir.string(), fmt::join(files, ", "));
     if (vtk) fmt::print("wrote {} ({} frames, displacements drawn × {:g})\n", series.string(), vtk->frames(), args.vtk_scale);
+    std::cout.flush();
   }
+  print_warnings(std::cerr, summary["warnings"]);  // --quiet too: the results may be outside the model's range
   return 0;
 }
 
@@ -265,7 +268,7 @@ int main(int argc, char** argv) {
   run->add_option("--solver", run_args.solver, "Integrator: newmark-staggered, newmark, generalized-alpha, ida, arkode");
   run->add_option("--set", run_args.sets, "Override a key: section.key=value (value read as TOML)");
   run->add_option("--out", run_args.out, "Output folder (default out/<name>/)");
-  run->add_flag("--quiet", run_args.quiet, "Print nothing on success");
+  run->add_flag("--quiet", run_args.quiet, "Print nothing on success but the warnings (on stderr)");
   run->add_flag("--force", run_args.force, "Allow more than 10^7 history rows (docs/reliability.md)");
   run->add_flag("--error-estimate{2}", run_args.error_estimate,
                 "Rerun at Δt/2 (=3: and Δt/4), or rtol/10 (=3: and rtol/100), and estimate each peak's error "

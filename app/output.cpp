@@ -1,6 +1,7 @@
 #include "app/output.hpp"
 
 #include "app/comfort_summary.hpp"
+#include "app/range_checks.hpp"
 #include "app/tyre_forces.hpp"
 
 #include <fstream>
@@ -40,6 +41,8 @@ nlohmann::ordered_json make_summary(const Simulation& simulation, const RunResul
                          {"file", simulation.scenario().file.string()},
                          {"duration_s", simulation.duration()},
                          {"output_rate_hz", simulation.scenario().output.rate}};
+  // Where the run left the model's range or the studied one (app/range_checks.hpp).
+  summary["warnings"] = range_warnings(simulation, result);
   {
     nlohmann::ordered_json& model = summary["bridge_model"] = nlohmann::ordered_json::object();
     const ReducedBridge* reduced = simulation.system().reduced();

@@ -19,6 +19,7 @@
 
 #include "app/output.hpp"
 #include "app/provenance.hpp"
+#include "app/range_checks.hpp"
 #include "app/toml_file.hpp"
 #include "app/simulation.hpp"
 #include "app/sweep.hpp"
@@ -106,6 +107,7 @@ std::string describe(const SolverError& e) {
 struct CaseOutcome {
   std::string status, message;
   double wall_s = 0.0;
+  nlohmann::ordered_json warnings = nlohmann::ordered_json::array();  ///< summary.json's
 };
 
 /// Runs one case into DIR/cases/<id>.partial/ and renames it to DIR/cases/<id>/ when
@@ -130,6 +132,7 @@ CaseOutcome run_case(const SweepDefinition& sweep, const SweepCase& c, const fs:
     nlohmann::ordered_json summary = make_summary(simulation, result);
     summary["provenance"] = std::move(provenance);
     write_results(partial, result, summary, scenario.output);
+    outcome.warnings = summary["warnings"];
   } catch (const SolverError& e) {
     outcome = {kCaseSolverFailure, describe(e), 0.0};
   }
@@ -169,6 +172,8 @@ class Progress {
     const std::size_t left = total_ - done_;
     const std::string eta = duration_text(case_seconds_ / static_cast<double>(done_) * static_cast<double>(left) /
                                           static_cast<double>(std::min(threads_, std::max<std::size_t>(1, left))));
+    if (terminal_ && !outcome.warnings.empty()) fmt::print(log_, "\r\033[K");
+    print_warnings(log_, outcome.warnings, prefix_ + "case " + c.id + ": ");
     if (!terminal_) {
       fmt::print(log_, "{}case {} {} ({}/{}, {:.1f} s, ETA {}){}\n", prefix_, c.id, outcome.status, done_, total_,
                  outcome.wall_s, eta, outcome.message.empty() ? "" : ": " + outcome.message);

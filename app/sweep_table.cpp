@@ -95,6 +95,9 @@ void SweepTable::add_summary(SweepRow& row, const nlohmann::ordered_json& summar
       }
     } else if (section == "tyres") {
       add_tyre_extremes(metrics, row, content);
+    } else if (section == "warnings") {
+      // How many kinds of limit the case left (each case's summary.json says which).
+      set(row.metrics, metrics.index("warnings.count"), static_cast<double>(content.size()));
     } else if (content.is_object()) {
       walk(content, section == "bridge" || section == "vehicles" ? "" : section);
     }

@@ -23,6 +23,7 @@
 #include "app/error_estimate.hpp"
 #include "app/output.hpp"
 #include "app/provenance.hpp"
+#include "app/range_checks.hpp"
 #include "app/scenario.hpp"
 #include "app/scenario_table.hpp"
 #include "app/simulation.hpp"
@@ -170,6 +171,7 @@ py::dict run(const Scenario& scenario, int error_estimate_runs, bool progress, c
       print_summary(std::cout, summary);
       print_error_estimate(std::cout, summary);
       std::cout.flush();
+      print_warnings(std::cerr, summary["warnings"]);
     }
   }
   summary["provenance"] = std::move(provenance);
