@@ -95,13 +95,13 @@ void SweepTable::add_summary(SweepRow& row, const nlohmann::ordered_json& summar
       }
     } else if (section == "tyres") {
       add_tyre_extremes(metrics, row, content);
-    } else if (section == "warnings") {
-      // How many kinds of limit the case left (each case's summary.json says which).
-      set(row.metrics, metrics.index("warnings.count"), static_cast<double>(content.size()));
     } else if (content.is_object()) {
       walk(content, section == "bridge" || section == "vehicles" ? "" : section);
     }
   }
+  // How many kinds of limit the case left (its summary.json says which), after the peaks.
+  if (const auto warnings = summary.find("warnings"); warnings != summary.end() && warnings->is_array())
+    set(row.metrics, metrics.index("warnings.count"), static_cast<double>(warnings->size()));
 }
 
 SweepTable tabulate_sweep(const SweepDefinition& sweep, const std::filesystem::path& dir) {

@@ -241,6 +241,35 @@ TEST(RangeWarnings, MainScenarioSuspensionStaysWithinItsStops) {
   EXPECT_TRUE(of_kind(range_warnings(simulation, result), "suspension_travel").empty());
 }
 
+// A sweep: each case's summary.json has its warnings, stderr names the case, sweep.csv counts them.
+TEST(RangeWarnings, SweepCasesWarnEachAndSweepCsvCountsThem) {
+  const fs::path scratch = fs::temp_directory_path() / ("monovbi_range_" + std::to_string(::getpid()) + "_sweep");
+  fs::remove_all(scratch);
+  fs::create_directories(scratch);
+  std::ofstream(scratch / "sweep.toml") << "scenario = \"" << testing::scenario_path("jiaoxin.toml") << "\"\n"
+                                        << "[set]\nvehicle.cars = 1\noutput.duration = 0.3\noutput.rate = 100.0\n"
+                                        << "irregularity.vertical = \"none\"\nirregularity.lateral = \"none\"\n"
+                                        << "[grid]\nvehicle.speed_kmh = [30.0, 50.0]\n";
+  const fs::path out = scratch / "out";
+  const testing::CliOutcome o =
+      testing::run_cli("sweep " + (scratch / "sweep.toml").string() + " --jobs 1 --out " + out.string(), scratch);
+  ASSERT_EQ(o.exit_code, 0) << o.err;
+  EXPECT_NE(o.err.find("case 0000: warning: tyres: "), std::string::npos) << o.err;
+  EXPECT_EQ(o.err.find("case 0001: warning"), std::string::npos) << o.err;
+  for (const auto& [id, count] : std::vector<std::pair<std::string, std::size_t>>{{"0000", 1}, {"0001", 0}}) {
+    std::ifstream in(out / "cases" / id / "summary.json");
+    EXPECT_EQ(nlohmann::json::parse(in).at("warnings").size(), count) << id;
+  }
+  std::ifstream csv(out / "sweep.csv");
+  std::string header, first, second;
+  std::getline(csv, header), std::getline(csv, first), std::getline(csv, second);
+  const std::vector<std::string> names = csv::split(header), a = csv::split(first), b = csv::split(second);
+  const auto column = static_cast<std::size_t>(std::find(names.begin(), names.end(), "warnings.count") - names.begin());
+  ASSERT_LT(column, names.size()) << header;
+  EXPECT_EQ(a.at(column), "1");
+  EXPECT_EQ(b.at(column), "0");
+}
+
 // sweep.csv counts each case's warnings.
 TEST(RangeWarnings, SweepTableCountsTheWarnings) {
   SweepTable table;
