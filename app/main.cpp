@@ -117,6 +117,9 @@ int run_command(const RunArguments& args) {
   if (args.plot && scenario.output.history == HistoryFile::peaks)
     throw ScenarioError(fmt::format("{}: output.history = \"peaks\": --plot draws history.csv, which it leaves out",
                                     args.scenario));
+  if (args.plot && scenario.output.format == OutputFormat::hdf5)
+    throw ScenarioError(fmt::format("{}: output.format = \"hdf5\": --plot draws history.csv, which it leaves out",
+                                    args.scenario));
   // Read now, so that the hash is of the file as it was run, not as it is after an edit.
   std::vector<std::string> overrides = args.sets;
   if (!args.solver.empty()) overrides.push_back(fmt::format("solver.name=\"{}\"", args.solver));
@@ -145,7 +148,9 @@ int run_command(const RunArguments& args) {
     print_summary(std::cout, summary);
     print_error_estimate(std::cout, summary);
     std::vector<std::string> files;
-    for (const auto& [file, units] : summary["column_units"].items()) files.push_back(file);
+    for (const auto& [table, units] : summary["column_units"].items())  // "results.h5/history": results.h5
+      if (const std::string file = table.substr(0, table.find('/')); std::find(files.begin(), files.end(), file) == files.end())
+        files.push_back(file);
     files.push_back("summary.json");
     if (args.plot) files.push_back("quicklook.png");
     fmt::print("\nwrote {}/{}\n", dir.string(), fmt::join(files, ", "));

@@ -1,6 +1,7 @@
 #include "app/output.hpp"
 
 #include "app/comfort_summary.hpp"
+#include "app/provenance.hpp"
 #include "app/tyre_forces.hpp"
 
 #include <fstream>
@@ -9,6 +10,10 @@
 
 #include <fmt/format.h>
 #include <fmt/ostream.h>
+
+#if MONOVBI_HDF5
+#include "app/hdf5_file.hpp"
+#endif
 
 namespace monovbi {
 
@@ -136,8 +141,11 @@ nlohmann::ordered_json make_summary(const Simulation& simulation, const RunResul
     };
     const OutputSpec& output = simulation.scenario().output;
     nlohmann::ordered_json& columns = summary["column_units"] = nlohmann::ordered_json::object();
-    if (output.history == HistoryFile::csv) columns["history.csv"] = units_of(h);
-    if (!result.tyres.columns.empty() && output.tyres) columns["tyres.csv"] = units_of(result.tyres);
+    // With output.format = "hdf5" a table is a group of results.h5: "results.h5/history".
+    const bool hdf5 = output.format == OutputFormat::hdf5;
+    if (output.history == HistoryFile::csv) columns[hdf5 ? "results.h5/history" : "history.csv"] = units_of(h);
+    if (!result.tyres.columns.empty() && output.tyres)
+      columns[hdf5 ? "results.h5/tyres" : "tyres.csv"] = units_of(result.tyres);
   }
   summary["units"] = {{"uz_max", "m"}, {"uy_max", "m"}, {"az_max", "m/s^2"}, {"ay_max", "m/s^2"}, {"wall_s", "s"},
                       {"sperling_vertical", "-"}, {"sperling_lateral", "-"}, {"aw_vertical", "m/s^2"},
@@ -170,9 +178,56 @@ nlohmann::ordered_json amplification_summary(const Simulation& simulation, const
   return result;
 }
 
+namespace {
+
+/// results.h5 (output.format = "hdf5") with the tables that the CSV files would hold, through
+/// a temporary file renamed into place; no file when there is no table (an earlier run's removed).
+void write_hdf5_file(const std::filesystem::path& dir, const RunResult& result, const nlohmann::ordered_json& summary,
+                     const OutputSpec& output) {
+  const std::filesystem::path path = dir / "results.h5";
+#if MONOVBI_HDF5
+  const std::filesystem::path temporary = path.string() + ".partial";
+  std::vector<Hdf5Table> tables;
+  // The values keep the significant digits the CSV files print (10 and 8, below): the same
+  // information, whose zeroed low mantissa bits compress away.
+  if (output.history == HistoryFile::csv) tables.push_back({"history", &result.history, 10});
+  if (!result.tyres.columns.empty() && output.tyres) tables.push_back({"tyres", &result.tyres, 8});
+  if (tables.empty()) {
+    std::filesystem::remove(path);  // an earlier run's
+    return;
+  }
+  nlohmann::ordered_json provenance = summary.contains("provenance") ? summary["provenance"] : nlohmann::ordered_json();
+  if (!provenance.is_object())
+    provenance = {{"program", "monovbi"}, {"version", program_version()}, {"commit", source_commit()}};
+  try {
+    write_hdf5_results(temporary, tables, provenance);
+  } catch (...) {
+    std::error_code ignored;
+    std::filesystem::remove(temporary, ignored);
+    throw;
+  }
+  std::filesystem::rename(temporary, path);
+#else
+  (void)result, (void)summary, (void)output;
+  throw std::runtime_error(fmt::format("cannot write {}: this build of monovbi has no HDF5 (libhdf5-dev was not found "
+                                       "when it was configured)", path.string()));
+#endif
+}
+
+}  // namespace
+
 void write_results(const std::filesystem::path& dir, const RunResult& result, const nlohmann::ordered_json& summary,
                    const OutputSpec& output) {
   std::filesystem::create_directories(dir);
+  if (output.format == OutputFormat::hdf5) {
+    write_hdf5_file(dir, result, summary, output);
+    // An earlier run's CSV files, which this run's results would seem to include.
+    std::filesystem::remove(dir / "history.csv");
+    std::filesystem::remove(dir / "tyres.csv");
+    write_atomically(dir / "summary.json", [&](std::ostream& out) { out << summary.dump(2) << '\n'; });
+    return;
+  }
+  std::filesystem::remove(dir / "results.h5");  // an earlier run's, in the other format
   if (output.history == HistoryFile::csv)
     write_atomically(dir / "history.csv", [&](std::ostream& out) {
       const History& h = result.history;
@@ -223,8 +278,9 @@ void print_summary(std::ostream& out, const nlohmann::ordered_json& summary) {
       if (tyre_force_of(tyre) == TyreForce::radial && values["min_N"].get<double>() < lowest)
         lowest = values["min_N"].get<double>(), which = tyre;
     fmt::print(out, "\nlowest radial tyre force {:.1f} kN ({}); {}\n", lowest / 1e3, which,
-               summary["column_units"].contains("tyres.csv") ? "all tyres in tyres.csv, minima in summary.json"
-                                                             : "every tyre's extremes in summary.json");
+               summary["column_units"].contains("tyres.csv")          ? "all tyres in tyres.csv, minima in summary.json"
+               : summary["column_units"].contains("results.h5/tyres") ? "all tyres in results.h5, minima in summary.json"
+                                                                      : "every tyre's extremes in summary.json");
   }
   if (!summary["vehicles"].empty()) {
     fmt::print(out, "\n{:<14}{:>14}{:>14}{:>14}{:>14}{:>17}\n", "vehicle", "az_max (m/s2)", "ay_max (m/s2)",

@@ -16,7 +16,8 @@ nlohmann::ordered_json make_summary(const Simulation& simulation, const RunResul
 
 /// Writes history.csv and tyres.csv (where the run has tyres) as `output` asks for them (an
 /// earlier run's file that is not asked for is removed) and summary.json into dir, each through a temporary file renamed
-/// into place, so that a reader never sees a half-written file.
+/// into place, so that a reader never sees a half-written file. With output.format = "hdf5" the
+/// tables go into one file, results.h5, instead of the CSV files (docs/output.md).
 void write_results(const std::filesystem::path& dir, const RunResult& result, const nlohmann::ordered_json& summary,
                    const OutputSpec& output);
 

@@ -985,6 +985,28 @@ void read_output(KeyReader& keys, OutputSpec& output, const BridgeSpec& bridge) 
     else if (*history == "peaks") output.history = HistoryFile::peaks;
     else keys.fail("output.history", "must be \"csv\" or \"peaks\"");
   }
+  if (auto format = keys.optional_string("output.format")) {
+    if (*format == "csv") {
+      output.format = OutputFormat::csv;
+    } else if (*format == "hdf5") {
+      if (!MONOVBI_HDF5)
+        keys.fail("output.format", "this build of monovbi has no HDF5 (libhdf5-dev was not found when it was "
+                                   "configured: scripts/setup.sh installs it); use \"csv\"");
+      output.format = OutputFormat::hdf5;
+      // A column's name is a dataset's name in results.h5, where / separates groups.
+      const auto check = [&](const std::string& array, const std::string& name) {
+        if (name.find('/') != std::string::npos)
+          keys.fail(array, fmt::format("name \"{}\" holds a /, which results.h5 (output.format = \"hdf5\") "
+                                       "cannot hold in a column's name", name));
+      };
+      for (const auto& p : output.points) check("output.points", p.name);
+      for (const auto& p : output.support_points) check("output.support_points", p.name);
+      for (const auto& p : output.car_points) check("output.car_points", p.name);
+      for (const auto& p : output.sections) check("output.sections", p.name);
+    } else {
+      keys.fail("output.format", "must be \"csv\" or \"hdf5\"");
+    }
+  }
 }
 
 /// [[output.car_points]] against the train: a car that exists, a point inside its body's

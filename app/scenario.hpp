@@ -104,6 +104,9 @@ struct SectionObservation {
 
 /// What output.history writes: history.csv, or only the peaks in summary.json.
 enum class HistoryFile { csv, peaks };
+/// How the tables (the history, the tyre forces) are written (output.format): one CSV file
+/// each, or all in one HDF5 file, results.h5 (docs/output.md).
+enum class OutputFormat { csv, hdf5 };
 
 struct OutputSpec {
   std::vector<ObservationPoint> points;
@@ -117,6 +120,7 @@ struct OutputSpec {
   /// tyres.csv (output.tyres); summary.json keeps the tyres' extremes either way.
   bool tyres = true;
   HistoryFile history = HistoryFile::csv;
+  OutputFormat format = OutputFormat::csv;
   /// How a reduced bridge's forces and sensor displacements are read (output.recovery):
   /// mode acceleration, exact in statics, or the kept modes' displacements, for comparison.
   ForceRecoveryMethod recovery = ForceRecoveryMethod::mode_acceleration;

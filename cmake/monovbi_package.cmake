@@ -21,6 +21,11 @@ if("MONOVBI_MPI=1" IN_LIST monovbi_app_definitions)
 else()
   set(MONOVBI_PACKAGE_MPI OFF)
 endif()
+if("MONOVBI_HDF5=1" IN_LIST monovbi_app_definitions)
+  set(MONOVBI_PACKAGE_HDF5 ON)
+else()
+  set(MONOVBI_PACKAGE_HDF5 OFF)
+endif()
 configure_package_config_file(cmake/monovbiConfig.cmake.in ${PROJECT_BINARY_DIR}/monovbiConfig.cmake
                               INSTALL_DESTINATION ${MONOVBI_INSTALL_CMAKEDIR})
 # Any later 0.x release is not promised to be compatible: the same minor version only.
