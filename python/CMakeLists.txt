@@ -29,7 +29,9 @@ if(MONOVBI_BUILD_TESTS)
   foreach(test ${python_tests})
     get_filename_component(name ${test} NAME_WE)
     add_test(NAME Python.${name} COMMAND ${Python3_EXECUTABLE} ${test} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
-    set_tests_properties(Python.${name} PROPERTIES LABELS "python;fast" ENVIRONMENT "${python_env}" TIMEOUT 300)
+    # Exit 77: skipped (a test whose optional package, e.g. h5py, is missing).
+    set_tests_properties(Python.${name} PROPERTIES LABELS "python;fast" ENVIRONMENT "${python_env}" TIMEOUT 300
+                         SKIP_RETURN_CODE 77)
   endforeach()
   # The documented example, end to end: the main job and a short speed sweep, plotted.
   add_test(NAME Python.example_main_job
