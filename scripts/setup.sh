@@ -10,6 +10,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   python3-matplotlib python3-numpy pybind11-dev python3-dev
   openmpi-bin libopenmpi-dev
+  libhdf5-dev python3-h5py
 )
 
 missing=()
