@@ -31,7 +31,8 @@ constexpr unsigned kDeflateLevel = 6;
 /// The innermost message of HDF5's error stack (the cause, e.g. the system's error), or "".
 std::string hdf5_cause() {
   std::string cause;
-  H5Ewalk2(
+  // Already on an error's path: a walk that fails leaves the cause empty.
+  (void)H5Ewalk2(
       H5E_DEFAULT, H5E_WALK_UPWARD,
       [](unsigned n, const H5E_error2_t* error, void* data) -> herr_t {
         if (n == 0 && error->desc) *static_cast<std::string*>(data) = error->desc;
@@ -45,9 +46,10 @@ std::string hdf5_cause() {
 class Hdf5Session {
  public:
   Hdf5Session() : lock_(hdf5_mutex) {
-    H5Eget_auto2(H5E_DEFAULT, &function_, &data_);
-    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+    if (H5Eget_auto2(H5E_DEFAULT, &function_, &data_) < 0 || H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr) < 0)
+      throw std::runtime_error("cannot use the HDF5 library: H5Eget_auto2 or H5Eset_auto2 failed");
   }
+  // Restoring the library's own printing cannot fail once it was read; a destructor reports nothing.
   ~Hdf5Session() { H5Eset_auto2(H5E_DEFAULT, function_, data_); }
   Hdf5Session(const Hdf5Session&) = delete;
   Hdf5Session& operator=(const Hdf5Session&) = delete;
@@ -189,7 +191,9 @@ std::string read_string_attribute(hid_t object, const std::string& name, const F
   const std::string what = where + " " + name;
   const Handle attribute(H5Aopen(object, name.c_str(), H5P_DEFAULT), H5Aclose, failure, "H5Aopen", what);
   const Handle stored(H5Aget_type(attribute.get()), H5Tclose, failure, "H5Aget_type", what);
-  if (H5Tget_class(stored.get()) != H5T_STRING) failure.raise("reading a string", what + ": not a string");
+  const H5T_class_t kind = H5Tget_class(stored.get());
+  if (kind == H5T_NO_CLASS) failure.raise("H5Tget_class", what);
+  if (kind != H5T_STRING) failure.raise("reading a string", what + ": not a string");
   const htri_t variable = H5Tis_variable_str(stored.get());
   failure.check(variable, "H5Tis_variable_str", what);
   if (variable > 0) {
@@ -197,7 +201,7 @@ std::string read_string_attribute(hid_t object, const std::string& name, const F
     char* text = nullptr;
     failure.check(H5Aread(attribute.get(), type.get(), &text), "H5Aread", what);
     std::string value = text ? text : "";
-    H5free_memory(text);
+    failure.check(H5free_memory(text), "H5free_memory", what);
     return value;
   }
   const std::size_t size = H5Tget_size(stored.get());
@@ -220,10 +224,12 @@ std::vector<std::string> read_strings_attribute(hid_t object, const std::string&
   std::vector<std::string> values;
   if (count == 0) return values;
   failure.check(H5Aread(attribute.get(), type.get(), texts.data()), "H5Aread", what);
+  herr_t freed = 0;
   for (char* text : texts) {
     values.emplace_back(text ? text : "");
-    H5free_memory(text);
+    freed = std::min(freed, H5free_memory(text));  // every one freed before a failure is reported
   }
+  failure.check(freed, "H5free_memory", what);
   return values;
 }
 
@@ -317,7 +323,9 @@ std::map<std::string, std::string> read_hdf5_file_attributes(const std::filesyst
     const Handle type(H5Aget_type(attribute.get()), H5Tclose, failure, "H5Aget_type", name);
     const H5S_class_t shape = H5Sget_simple_extent_type(space.get());
     if (shape == H5S_NO_CLASS) failure.raise("H5Sget_simple_extent_type", name);
-    if (H5Tget_class(type.get()) == H5T_STRING && shape == H5S_SCALAR)
+    const H5T_class_t kind = H5Tget_class(type.get());
+    if (kind == H5T_NO_CLASS) failure.raise("H5Tget_class", name);
+    if (kind == H5T_STRING && shape == H5S_SCALAR)
       attributes[name] = read_string_attribute(file.get(), name, failure, "/");
   }
   return attributes;
