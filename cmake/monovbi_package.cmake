@@ -21,6 +21,11 @@ if("MONOVBI_MPI=1" IN_LIST monovbi_app_definitions)
 else()
   set(MONOVBI_PACKAGE_MPI OFF)
 endif()
+if("MONOVBI_HDF5=1" IN_LIST monovbi_app_definitions)
+  set(MONOVBI_PACKAGE_HDF5 ON)
+else()
+  set(MONOVBI_PACKAGE_HDF5 OFF)
+endif()
 configure_package_config_file(cmake/monovbiConfig.cmake.in ${PROJECT_BINARY_DIR}/monovbiConfig.cmake
                               INSTALL_DESTINATION ${MONOVBI_INSTALL_CMAKEDIR})
 # Any later 0.x release is not promised to be compatible: the same minor version only.
@@ -34,7 +39,7 @@ install(FILES ${PROJECT_BINARY_DIR}/monovbiConfig.cmake ${PROJECT_BINARY_DIR}/mo
 # ../scenarios/jiaoxin.toml).
 set(MONOVBI_INSTALL_DATADIR ${CMAKE_INSTALL_DATADIR}/monovbi)
 install(DIRECTORY scenarios DESTINATION ${MONOVBI_INSTALL_DATADIR} FILES_MATCHING PATTERN "*.toml")
-install(FILES scripts/plot_irregularity.py scripts/plot_validation.py scripts/quicklook.py
+install(FILES scripts/plot_irregularity.py scripts/plot_validation.py scripts/quicklook.py scripts/read_results_h5.py
         DESTINATION ${MONOVBI_INSTALL_DATADIR}/scripts)
 install(FILES validation/example.toml DESTINATION ${MONOVBI_INSTALL_DATADIR}/validation)
 install(DIRECTORY validation/measured validation/history DESTINATION ${MONOVBI_INSTALL_DATADIR}/validation
