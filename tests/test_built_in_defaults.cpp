@@ -38,31 +38,32 @@ void expect_same_settings(const Scenario& file, const Scenario& defaulted) {
   }
 }
 
+/// The shipped file, and the same without its solver and reduction keys, run with `name`, `dt`
+/// and (cutoff > 0) a reduction to `cutoff` Hz with `points` correction stations.
+void expect_defaults(const std::string& scenario, const std::string& name, double dt, double cutoff = 0.0,
+                     int points = 0) {
+  const Scenario defaulted = without_solver_and_reduction(shipped(scenario));
+  if (scenario != "fryba.toml") expect_same_settings(load_scenario(shipped(scenario)), defaulted);
+  EXPECT_EQ(defaulted.solver.name, name);
+  EXPECT_EQ(defaulted.solver.dt, dt);
+  ASSERT_EQ(defaulted.reduction.has_value(), cutoff > 0.0);
+  if (cutoff > 0.0) {
+    EXPECT_EQ(defaulted.reduction->modes_up_to, cutoff);
+    EXPECT_EQ(defaulted.reduction->correction_points, points);
+  }
+}
+
 TEST(BuiltInDefaults, TheTrainWithoutSolverOrReductionRunsAsTheShippedJiaoxinScenario) {
-  const Scenario file = load_scenario(shipped("jiaoxin.toml"));
-  const Scenario defaulted = without_solver_and_reduction(shipped("jiaoxin.toml"));
-  expect_same_settings(file, defaulted);
-  EXPECT_EQ(defaulted.solver.name, "newmark-staggered");
-  EXPECT_EQ(defaulted.solver.dt, 1e-3);
-  ASSERT_TRUE(defaulted.reduction.has_value());
-  EXPECT_EQ(defaulted.reduction->modes_up_to, 200.0);
-  EXPECT_EQ(defaulted.reduction->correction_points, 1);
+  expect_defaults("jiaoxin.toml", "newmark-staggered", 1e-3, 200.0, 1);
 }
 
 TEST(BuiltInDefaults, TheSprungMassWithoutSolverRunsAsTheShippedYangYauScenario) {
-  const Scenario file = load_scenario(shipped("yang-yau.toml"));
-  const Scenario defaulted = without_solver_and_reduction(shipped("yang-yau.toml"));
-  expect_same_settings(file, defaulted);
-  EXPECT_EQ(defaulted.solver.name, "newmark-staggered");
-  EXPECT_EQ(defaulted.solver.dt, 5e-4);
-  EXPECT_FALSE(defaulted.reduction.has_value());
+  expect_defaults("yang-yau.toml", "newmark-staggered", 5e-4);
 }
 
+// fryba.toml writes out ida, its validation's choice: no study chose a default for a moving force.
 TEST(BuiltInDefaults, AMovingForceWithoutSolverRunsNewmarkOnTheFiniteElementBridge) {
-  const Scenario defaulted = without_solver_and_reduction(shipped("fryba.toml"));
-  EXPECT_EQ(defaulted.solver.name, "newmark");
-  EXPECT_EQ(defaulted.solver.dt, 1e-4);
-  EXPECT_FALSE(defaulted.reduction.has_value());
+  expect_defaults("fryba.toml", "newmark", 1e-4);
 }
 
 TEST(BuiltInDefaults, KeysGivenWinOverTheDefaults) {
