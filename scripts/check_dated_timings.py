@@ -4,7 +4,8 @@
 A timing is a sentence with a number in a time unit (µs, ms, s, min, h) that speaks of cost
 ("takes", "took", "wall", "faster", "slower", "real time", …), a shell comment giving a
 command's time ("# … (≈ 1 s)"), or a time in minutes or hours ("about 8 min"). It is dated when its paragraph, or the section it stands in
-(from its heading to the next), names a date (YYYY-MM-DD) and a commit (7–12 hex digits).
+(from its heading to the next), names a date (YYYY-MM-DD) and a commit (7–12 hex digits, with
+at least one digit and one letter among them: a short hash of letters only is given longer).
 Absolute times drift with the machine and the code, so an undated one cannot be checked again.
 
 Usage: check_dated_timings.py [ROOT]   (exit 1, listing each undated timing, if any)
