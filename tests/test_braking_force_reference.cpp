@@ -11,6 +11,7 @@
 
 #include <fmt/format.h>
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include "validation/closed_forms/fryba.hpp"
 #include "validation/closed_forms/moving_force_modal.hpp"
@@ -39,7 +40,7 @@ RunResult run_fryba_without_speed(const std::vector<std::string>& sets, const st
                        line.find_first_not_of(" \t", first + 5) == line.find('=', first);
     if (!speed) out << line << '\n';
   }
-  const auto copy = std::filesystem::path(::testing::TempDir()) / ("braking-" + tag + ".toml");
+  const auto copy = std::filesystem::path(::testing::TempDir()) / fmt::format("braking-{}-{}.toml", ::getpid(), tag);
   std::ofstream(copy) << out.str();
   std::vector<Override> overrides;
   for (const auto& s : sets) overrides.push_back(parse_override(s));

@@ -14,6 +14,7 @@
 
 #include <fmt/format.h>
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include "model/monorail.hpp"
 #include "model/vehicle.hpp"
@@ -37,9 +38,10 @@ std::string jiaoxin_with(const std::string& vehicle, const std::string& extra = 
     if (!in_vehicle) out << line << "\n";
   }
   out << extra << "\n";
-  // A name of its own per content: ctest runs the tests of this file in parallel.
+  // A name of its own per process and content: ctest runs this file's tests in parallel, and
+  // two of them may write the same text while the other reads it.
   const auto path = std::filesystem::path(::testing::TempDir()) /
-                    fmt::format("jiaoxin-{:016x}.toml", std::hash<std::string>{}(out.str()));
+                    fmt::format("jiaoxin-{}-{:016x}.toml", ::getpid(), std::hash<std::string>{}(out.str()));
   std::ofstream(path) << out.str();
   return path.string();
 }

@@ -5,6 +5,7 @@
 
 #include <fmt/format.h>
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <chrono>
 #include <cmath>
@@ -26,7 +27,7 @@ namespace {
 constexpr double pi = std::numbers::pi;
 
 std::filesystem::path write_file(const std::string& name, const std::string& text) {
-  const auto path = std::filesystem::path(::testing::TempDir()) / ("monovbi_irregularity_" + name);
+  const auto path = std::filesystem::path(::testing::TempDir()) / fmt::format("monovbi_irregularity_{}_{}", ::getpid(), name);
   std::ofstream(path) << text;
   return path;
 }
