@@ -1,6 +1,6 @@
 #pragma once
 // Welch's estimate of a uniformly sampled profile's one-sided PSD, over the spatial circular
-// frequency Ω in rad/m (the conventions of model/irregularity.hpp).
+// frequency Ω in rad/m (the conventions of model/track/irregularity.hpp).
 
 #include <cstddef>
 #include <span>

@@ -1,7 +1,15 @@
 # The monovbi command: scenario files in, the output contract out.
-add_library(monovbi_app data_directory.cpp input_keys.cpp scenario.cpp simulation.cpp studies.cpp output.cpp comfort_summary.cpp measured.cpp validate.cpp error_estimate.cpp history_check.cpp bridge_forces.cpp
-  sweep.cpp sweep_table.cpp sweep_run.cpp sweep_processes.cpp
-  progress_line.cpp vtk_writer.cpp provenance.cpp range_checks.cpp)
+add_library(monovbi_app
+  # Scenario files read and checked, and the model they describe built.
+  scenario/data_directory.cpp scenario/input_keys.cpp scenario/scenario.cpp scenario/model_from_scenario.cpp
+  # A run: the coupled model in time, its probes and forces, its range checks; modes and samples.
+  run/simulation.cpp run/bridge_forces.cpp run/range_checks.cpp run/progress_line.cpp run/studies.cpp
+  # The files a run writes.
+  output/output.cpp output/comfort_summary.cpp output/vtk_writer.cpp output/provenance.cpp
+  # Checks against closed forms, measured records, other codes and a refined rerun.
+  validate/measured.cpp validate/validate.cpp validate/history_check.cpp validate/error_estimate.cpp
+  # Many runs: the sweep table, threads, processes and MPI.
+  sweep/sweep.cpp sweep/sweep_table.cpp sweep/sweep_run.cpp sweep/sweep_processes.cpp)
 monovbi_layer(monovbi_app app app)
 # The closed forms that `monovbi validate` checks against (validation/closed_forms/).
 target_include_directories(monovbi_app PRIVATE ${PROJECT_SOURCE_DIR})
@@ -33,7 +41,7 @@ if(GIT_FOUND AND EXISTS ${PROJECT_SOURCE_DIR}/.git)
   endif()
 endif()
 # On the one file that uses them, so that a new commit recompiles that file alone.
-set_source_files_properties(provenance.cpp PROPERTIES COMPILE_DEFINITIONS
+set_source_files_properties(output/provenance.cpp PROPERTIES COMPILE_DEFINITIONS
   "MONOVBI_VERSION=\"${PROJECT_VERSION}\";MONOVBI_COMMIT=\"${monovbi_commit}\"")
 
 # `monovbi sweep` under mpirun (docs/sweep.md): optional, on when MPI's C API and mpiexec are found.
@@ -43,7 +51,7 @@ if(MONOVBI_MPI)
   find_package(MPI COMPONENTS C)
 endif()
 if(MONOVBI_MPI AND MPI_C_FOUND AND MPIEXEC_EXECUTABLE)
-  target_sources(monovbi_app PRIVATE sweep_mpi.cpp)
+  target_sources(monovbi_app PRIVATE sweep/sweep_mpi.cpp)
   target_link_libraries(monovbi_app PRIVATE MPI::MPI_C)
   target_compile_definitions(monovbi_app PUBLIC MONOVBI_MPI=1 MONOVBI_MPIEXEC="${MPIEXEC_EXECUTABLE}")
 else()
@@ -76,7 +84,7 @@ if(MONOVBI_HDF5)
   endif()
 endif()
 if(monovbi_hdf5)
-  target_sources(monovbi_app PRIVATE hdf5_file.cpp)
+  target_sources(monovbi_app PRIVATE output/hdf5_file.cpp)
   target_link_libraries(monovbi_app PRIVATE hdf5::hdf5)
   target_compile_definitions(monovbi_app PUBLIC MONOVBI_HDF5=1)
 else()
@@ -87,6 +95,6 @@ add_executable(monovbi main.cpp)
 target_link_libraries(monovbi PRIVATE monovbi_app CLI11::CLI11 fmt::fmt)
 target_compile_options(monovbi PRIVATE ${MONOVBI_WARNINGS})
 # build/monovbi, where the README and the tests expect it, and beside it the file that points
-# the build tree's command at the source tree's data files (app/data_directory.hpp; not installed).
+# the build tree's command at the source tree's data files (app/scenario/data_directory.hpp; not installed).
 set_target_properties(monovbi PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 file(CONFIGURE OUTPUT ${PROJECT_BINARY_DIR}/monovbi-data-dir CONTENT "${PROJECT_SOURCE_DIR}\n")

@@ -15,22 +15,22 @@
 #include <fmt/format.h>
 #include <fmt/ostream.h>
 
-#include "app/data_directory.hpp"
-#include "app/error_estimate.hpp"
-#include "app/output.hpp"
-#include "app/progress_line.hpp"
-#include "app/provenance.hpp"
-#include "app/range_checks.hpp"
-#include "app/scenario.hpp"
-#include "app/simulation.hpp"
-#include "app/studies.hpp"
-#include "app/sweep.hpp"
-#include "app/sweep_processes.hpp"
-#include "app/validate.hpp"
+#include "app/scenario/data_directory.hpp"
+#include "app/validate/error_estimate.hpp"
+#include "app/output/output.hpp"
+#include "app/run/progress_line.hpp"
+#include "app/output/provenance.hpp"
+#include "app/run/range_checks.hpp"
+#include "app/scenario/scenario.hpp"
+#include "app/run/simulation.hpp"
+#include "app/run/studies.hpp"
+#include "app/sweep/sweep.hpp"
+#include "app/sweep/sweep_processes.hpp"
+#include "app/validate/validate.hpp"
 #include "analysis/welch.hpp"
-#include "app/vtk_writer.hpp"
-#include "model/irregularity.hpp"
-#include "model/modal_analysis.hpp"
+#include "app/output/vtk_writer.hpp"
+#include "model/track/irregularity.hpp"
+#include "model/bridge/modal_analysis.hpp"
 
 namespace {
 

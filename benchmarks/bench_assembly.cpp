@@ -13,7 +13,7 @@
 #include <vector>
 
 #include "benchmarks/viaduct.hpp"
-#include "model/bridge.hpp"
+#include "model/bridge/bridge.hpp"
 
 namespace {
 

@@ -25,7 +25,7 @@
 #include <utility>
 #include <vector>
 
-#include "app/simulation.hpp"
+#include "app/run/simulation.hpp"
 #include "solvers/klu_solver.hpp"
 
 namespace {

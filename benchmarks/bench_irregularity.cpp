@@ -8,7 +8,7 @@
 
 #include <benchmark/benchmark.h>
 
-#include "app/simulation.hpp"
+#include "app/run/simulation.hpp"
 
 namespace {
 

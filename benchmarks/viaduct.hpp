@@ -7,8 +7,8 @@
 #include <memory>
 #include <vector>
 
-#include "model/alignment.hpp"
-#include "model/bridge.hpp"
+#include "model/track/alignment.hpp"
+#include "model/bridge/bridge.hpp"
 #include "tests/support/sections.hpp"
 
 namespace monovbi::bench {

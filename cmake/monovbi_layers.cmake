@@ -10,7 +10,7 @@
 
 include(GNUInstallDirs)
 
-# The directory that installed headers are found under, `#include "model/bridge.hpp"`.
+# The directory that installed headers are found under, `#include "model/bridge/bridge.hpp"`.
 set(MONOVBI_INSTALL_INCLUDEDIR ${CMAKE_INSTALL_INCLUDEDIR}/monovbi)
 
 # monovbi_layer(<target> <folder> <export-name>)

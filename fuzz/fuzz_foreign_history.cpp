@@ -1,7 +1,7 @@
 // Fuzz target: another code's time history (read_foreign_history), the reader behind
 // `monovbi validate --history`: renames, its own time column or sampling rate.
 
-#include "app/history_check.hpp"
+#include "app/validate/history_check.hpp"
 #include "fuzz/fuzz_input.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {

@@ -2,7 +2,7 @@
 // and the peak-table formats; built twice, fuzz_measured_history and fuzz_peak_table, each
 // with its own seed corpus.
 
-#include "app/measured.hpp"
+#include "app/validate/measured.hpp"
 #include "fuzz/fuzz_input.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {

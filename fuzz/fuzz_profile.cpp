@@ -3,7 +3,7 @@
 // range they cover.
 
 #include "fuzz/fuzz_input.hpp"
-#include "model/irregularity.hpp"
+#include "model/track/irregularity.hpp"
 
 #include <stdexcept>
 

@@ -1,7 +1,7 @@
 // Fuzz target: a scenario file read and validated (load_scenario), with --set overrides.
 // The input is the file's text; lines after a line "%%" are --set assignments.
 
-#include "app/scenario.hpp"
+#include "app/scenario/scenario.hpp"
 #include "fuzz/fuzz_input.hpp"
 
 #include <sstream>

@@ -2,7 +2,7 @@
 // TabulatedSpectrum::read_csv, then the density and variance over the table's range.
 
 #include "fuzz/fuzz_input.hpp"
-#include "model/irregularity.hpp"
+#include "model/track/irregularity.hpp"
 
 #include <stdexcept>
 

@@ -2,7 +2,7 @@
 // The sweep file lies in <scratch>/sweeps/, beside a copy of the project's scenarios in
 // <scratch>/, so that the seeds' `scenario = "../jiaoxin.toml"` resolves.
 
-#include "app/sweep.hpp"
+#include "app/sweep/sweep.hpp"
 #include "fuzz/fuzz_input.hpp"
 
 extern "C" int LLVMFuzzerInitialize(int*, char***) {

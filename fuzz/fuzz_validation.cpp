@@ -1,6 +1,6 @@
 // Fuzz target: a validation file of [[case]] tables (read_validation_file).
 
-#include "app/measured.hpp"
+#include "app/validate/measured.hpp"
 #include "fuzz/fuzz_input.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {

@@ -8,10 +8,10 @@
 #include <vector>
 
 #include "core/second_order_system.hpp"
-#include "model/bridge.hpp"
-#include "model/irregularity.hpp"
-#include "model/reduced_bridge.hpp"
-#include "model/vehicle.hpp"
+#include "model/bridge/bridge.hpp"
+#include "model/track/irregularity.hpp"
+#include "model/bridge/reduced_bridge.hpp"
+#include "model/vehicle/vehicle.hpp"
 
 namespace monovbi {
 

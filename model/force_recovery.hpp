@@ -13,7 +13,7 @@
 
 #include <Eigen/SparseCholesky>
 
-#include "model/reduced_bridge.hpp"
+#include "model/bridge/reduced_bridge.hpp"
 
 namespace monovbi {
 

@@ -52,9 +52,16 @@ set(missing_header "(No such file or directory|file not found)")
 monovbi_include_probe(model_includes_solvers monovbi_model
                       PASS_REGULAR_EXPRESSION "solvers/integrator\\.hpp.*${missing_header}")
 monovbi_include_probe(solvers_includes_model monovbi_solvers
-                      PASS_REGULAR_EXPRESSION "model/bridge\\.hpp.*${missing_header}")
+                      PASS_REGULAR_EXPRESSION "model/bridge/bridge\\.hpp.*${missing_header}")
 monovbi_include_probe(model_legal monovbi_model)
 monovbi_include_probe(solvers_legal monovbi_solvers)
+# The rooms inside app/ and model/ (tests/include_boundary/check_rooms.py): what each sub-folder
+# may include, checked on the sources themselves, and the check's own test on breaches of each kind.
+add_test(NAME IncludeBoundary.Rooms
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/include_boundary/check_rooms.py ${PROJECT_SOURCE_DIR})
+add_test(NAME IncludeBoundary.RoomCheckFindsBreaches
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/include_boundary/test_check_rooms.py)
+set_tests_properties(IncludeBoundary.Rooms IncludeBoundary.RoomCheckFindsBreaches PROPERTIES LABELS fast)
 
 # The installed package (tests/install_consumer/check_install.cmake): install, find_package from
 # a program outside the tree, and the installed command run from elsewhere. About 40 s with a

@@ -14,7 +14,7 @@
 
 #include <gtest/gtest.h>
 
-#include "model/alignment.hpp"
+#include "model/track/alignment.hpp"
 
 namespace monovbi {
 namespace {

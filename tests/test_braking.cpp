@@ -11,8 +11,8 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
-#include "app/simulation.hpp"
-#include "model/monorail.hpp"
+#include "app/run/simulation.hpp"
+#include "model/vehicle/monorail.hpp"
 
 namespace monovbi {
 namespace {

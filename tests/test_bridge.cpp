@@ -6,8 +6,8 @@
 
 #include <gtest/gtest.h>
 
-#include "model/bridge.hpp"
-#include "model/modal_analysis.hpp"
+#include "model/bridge/bridge.hpp"
+#include "model/bridge/modal_analysis.hpp"
 #include "tests/support/sections.hpp"
 
 namespace monovbi {

@@ -5,9 +5,9 @@
 
 #include <gtest/gtest.h>
 
-#include "app/output.hpp"
-#include "model/monorail.hpp"
-#include "model/vehicle.hpp"
+#include "app/output/output.hpp"
+#include "model/vehicle/monorail.hpp"
+#include "model/vehicle/vehicle.hpp"
 #include "tests/support/run_scenario.hpp"
 
 namespace monovbi {

@@ -8,7 +8,7 @@
 #include <gtest/gtest.h>
 #include <toml++/toml.h>
 
-#include "app/scenario_table.hpp"
+#include "app/scenario/scenario_table.hpp"
 
 namespace monovbi {
 namespace {

@@ -7,8 +7,8 @@
 #include <numbers>
 
 #include "analysis/comfort.hpp"
-#include "app/comfort_summary.hpp"
-#include "app/output.hpp"
+#include "app/output/comfort_summary.hpp"
+#include "app/output/output.hpp"
 #include "tests/support/run_scenario.hpp"
 
 namespace monovbi {

@@ -9,8 +9,8 @@
 #include <Eigen/SparseLU>
 #include <gtest/gtest.h>
 
-#include "model/bridge.hpp"
-#include "model/modal_analysis.hpp"
+#include "model/bridge/bridge.hpp"
+#include "model/bridge/modal_analysis.hpp"
 #include "validation/closed_forms/curved_beam.hpp"
 #include "tests/support/mode_families.hpp"
 #include "tests/support/sections.hpp"

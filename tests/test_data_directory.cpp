@@ -1,4 +1,4 @@
-// Where the command finds its data files (app/data_directory.hpp, docs/install.md): the
+// Where the command finds its data files (app/scenario/data_directory.hpp, docs/install.md): the
 // directory a build tree's marker file names, else the installed share/monovbi reached from
 // the executable's directory; neither holding scenarios/ and scripts/ is an error naming both.
 
@@ -11,7 +11,7 @@
 
 #include <gtest/gtest.h>
 
-#include "app/data_directory.hpp"
+#include "app/scenario/data_directory.hpp"
 
 namespace monovbi {
 namespace {

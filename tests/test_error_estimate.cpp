@@ -15,8 +15,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include "app/error_estimate.hpp"
-#include "app/output.hpp"
+#include "app/validate/error_estimate.hpp"
+#include "app/output/output.hpp"
 #include "tests/support/cli.hpp"
 #include "tests/support/run_scenario.hpp"
 

@@ -16,8 +16,8 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
-#include "model/monorail.hpp"
-#include "model/vehicle.hpp"
+#include "model/vehicle/monorail.hpp"
+#include "model/vehicle/vehicle.hpp"
 #include "tests/support/run_scenario.hpp"
 
 namespace monovbi {

@@ -18,12 +18,12 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "app/provenance.hpp"
+#include "app/output/provenance.hpp"
 #include "tests/support/cli.hpp"
 #include "tests/support/run_scenario.hpp"
 
 #if MONOVBI_HDF5
-#include "app/hdf5_file.hpp"
+#include "app/output/hdf5_file.hpp"
 #endif
 
 namespace monovbi {

@@ -13,7 +13,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "app/history_check.hpp"
+#include "app/validate/history_check.hpp"
 #include "tests/support/cli.hpp"
 #include "tests/support/run_scenario.hpp"
 

@@ -18,7 +18,7 @@
 #include <vector>
 
 #include "analysis/welch.hpp"
-#include "model/irregularity.hpp"
+#include "model/track/irregularity.hpp"
 #include "tests/support/sampling_band.hpp"
 
 namespace monovbi {

@@ -6,7 +6,7 @@
 
 #include <gtest/gtest.h>
 
-#include "model/irregularity.hpp"
+#include "model/track/irregularity.hpp"
 #include "tests/support/run_scenario.hpp"
 
 namespace monovbi {

@@ -13,8 +13,8 @@
 #include <Eigen/SparseCholesky>
 #include <gtest/gtest.h>
 
-#include "app/scenario.hpp"
-#include "model/bridge.hpp"
+#include "app/scenario/scenario.hpp"
+#include "model/bridge/bridge.hpp"
 #include "tests/support/run_scenario.hpp"
 
 namespace monovbi {

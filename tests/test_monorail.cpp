@@ -8,8 +8,8 @@
 #include <gtest/gtest.h>
 
 #include "model/coupled_system.hpp"
-#include "model/modal_analysis.hpp"
-#include "model/monorail.hpp"
+#include "model/vehicle/vehicle_modes.hpp"
+#include "model/vehicle/monorail.hpp"
 #include "tests/support/sections.hpp"
 
 namespace monovbi {
@@ -124,7 +124,7 @@ TEST(Monorail, SteadyCurvingLateralForcesBalanceTheUnbalancedLoad) {
   }
 }
 
-/// The frequency of the vehicle mode (model/modal_analysis.hpp, as `monovbi modes
+/// The frequency of the vehicle mode (model/vehicle/vehicle_modes.hpp, as `monovbi modes
 /// --vehicle` prints them) whose modal mass is most in body DOF d.
 double body_mode_hz(const std::vector<VehicleMode>& modes, const VehicleModel& v, Index d) {
   double best = 0.0, frequency = 0.0;

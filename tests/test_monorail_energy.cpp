@@ -9,7 +9,7 @@
 #include <gtest/gtest.h>
 
 #include "model/coupled_system.hpp"
-#include "model/monorail.hpp"
+#include "model/vehicle/monorail.hpp"
 #include "solvers/integrator.hpp"
 #include "tests/support/sections.hpp"
 

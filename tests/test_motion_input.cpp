@@ -1,4 +1,4 @@
-// [vehicle.motion] in a scenario (app/scenario.cpp, read_motion and check_motion): every bad
+// [vehicle.motion] in a scenario (app/scenario/scenario.cpp, read_motion and check_motion): every bad
 // motion is refused in one line naming the file, the key and its value; through the CLI with
 // exit code 2 and nothing written. A valid braking law and a valid speed table are read into
 // the stations and speeds worked out by hand.
@@ -13,7 +13,7 @@
 
 #include <gtest/gtest.h>
 
-#include "app/scenario.hpp"
+#include "app/scenario/scenario.hpp"
 #include "tests/support/cli.hpp"
 
 namespace monovbi {

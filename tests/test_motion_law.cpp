@@ -8,7 +8,7 @@
 
 #include <gtest/gtest.h>
 
-#include "model/motion_law.hpp"
+#include "model/vehicle/motion_law.hpp"
 
 namespace monovbi {
 namespace {

@@ -13,7 +13,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "app/output.hpp"
+#include "app/output/output.hpp"
 #include "tests/support/cli.hpp"
 #include "tests/support/run_scenario.hpp"
 

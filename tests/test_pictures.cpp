@@ -13,7 +13,7 @@
 
 #include <gtest/gtest.h>
 
-#include "app/progress_line.hpp"
+#include "app/run/progress_line.hpp"
 #include "tests/support/cli.hpp"
 
 namespace {

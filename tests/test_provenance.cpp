@@ -13,8 +13,8 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "app/provenance.hpp"
-#include "app/validate.hpp"
+#include "app/output/provenance.hpp"
+#include "app/validate/validate.hpp"
 
 namespace {
 

@@ -16,10 +16,10 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "app/output.hpp"
-#include "app/range_checks.hpp"
-#include "app/sweep_table.hpp"
-#include "model/csv.hpp"
+#include "app/output/output.hpp"
+#include "app/run/range_checks.hpp"
+#include "app/sweep/sweep_table.hpp"
+#include "model/track/csv.hpp"
 #include "tests/support/cli.hpp"
 #include "tests/support/run_scenario.hpp"
 #include "tests/support/tyre_extremes.hpp"

@@ -14,11 +14,11 @@
 
 #include <gtest/gtest.h>
 
-#include "app/input_keys.hpp"
-#include "app/measured.hpp"
-#include "app/scenario.hpp"
-#include "app/sweep.hpp"
-#include "model/irregularity.hpp"
+#include "app/scenario/input_keys.hpp"
+#include "app/validate/measured.hpp"
+#include "app/scenario/scenario.hpp"
+#include "app/sweep/sweep.hpp"
+#include "model/track/irregularity.hpp"
 
 namespace monovbi {
 namespace {

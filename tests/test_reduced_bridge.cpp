@@ -9,8 +9,8 @@
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
-#include "model/modal_analysis.hpp"
-#include "model/reduced_bridge.hpp"
+#include "model/bridge/modal_analysis.hpp"
+#include "model/bridge/reduced_bridge.hpp"
 #include "tests/support/run_scenario.hpp"
 #include "tests/support/tangent_check.hpp"
 #include "validation/closed_forms/fryba.hpp"

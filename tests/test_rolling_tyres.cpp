@@ -8,7 +8,7 @@
 #include <gtest/gtest.h>
 
 #include "model/coupled_system.hpp"
-#include "model/monorail.hpp"
+#include "model/vehicle/monorail.hpp"
 #include "tests/support/sections.hpp"
 #include "tests/support/tangent_check.hpp"
 

@@ -10,7 +10,7 @@
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
-#include "app/scenario.hpp"
+#include "app/scenario/scenario.hpp"
 
 namespace monovbi {
 namespace {

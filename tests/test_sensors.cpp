@@ -6,8 +6,8 @@
 
 #include <gtest/gtest.h>
 
-#include "app/output.hpp"
-#include "model/monorail.hpp"
+#include "app/output/output.hpp"
+#include "model/vehicle/monorail.hpp"
 #include "tests/support/run_scenario.hpp"
 
 namespace monovbi {

@@ -4,7 +4,7 @@
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
-#include "app/output.hpp"
+#include "app/output/output.hpp"
 #include "tests/support/run_scenario.hpp"
 
 namespace monovbi {

@@ -7,9 +7,9 @@
 
 #include <gtest/gtest.h>
 
-#include "app/scenario.hpp"
-#include "model/bridge.hpp"
-#include "model/modal_analysis.hpp"
+#include "app/scenario/scenario.hpp"
+#include "model/bridge/bridge.hpp"
+#include "model/bridge/modal_analysis.hpp"
 #include "tests/support/sections.hpp"
 
 namespace monovbi {

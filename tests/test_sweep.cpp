@@ -14,10 +14,10 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "app/provenance.hpp"
-#include "app/sweep.hpp"
-#include "app/sweep_table.hpp"
-#include "model/csv.hpp"
+#include "app/output/provenance.hpp"
+#include "app/sweep/sweep.hpp"
+#include "app/sweep/sweep_table.hpp"
+#include "model/track/csv.hpp"
 #include "tests/support/tyre_extremes.hpp"
 
 namespace {

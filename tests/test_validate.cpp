@@ -11,8 +11,8 @@
 #include <fstream>
 #include <sstream>
 
-#include "app/measured.hpp"
-#include "app/validate.hpp"
+#include "app/validate/measured.hpp"
+#include "app/validate/validate.hpp"
 #include "tests/support/cli.hpp"
 #include "tests/support/run_scenario.hpp"
 

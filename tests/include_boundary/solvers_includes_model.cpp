@@ -1,2 +1,2 @@
 // Must not compile in monovbi_solvers' include context: no tyre, beam or curve in solvers/.
-#include "model/bridge.hpp"
+#include "model/bridge/bridge.hpp"

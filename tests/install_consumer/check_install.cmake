@@ -31,7 +31,7 @@ set(prefix ${WORK_DIR}/moved)
 
 foreach(file bin/monovbi lib/cmake/monovbi/monovbiConfig.cmake lib/cmake/monovbi/monovbiConfigVersion.cmake
              include/monovbi/core/second_order_system.hpp include/monovbi/model/coupled_system.hpp
-             include/monovbi/solvers/integrator.hpp include/monovbi/app/simulation.hpp
+             include/monovbi/solvers/integrator.hpp include/monovbi/app/run/simulation.hpp
              share/monovbi/scenarios/yang-yau.toml share/monovbi/scripts/plot_irregularity.py
              share/monovbi/validation/example.toml share/doc/monovbi/install.md)
   if(NOT EXISTS ${prefix}/${file})

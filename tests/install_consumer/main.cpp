@@ -3,7 +3,7 @@
 #include <cstdio>
 #include <exception>
 
-#include "app/simulation.hpp"
+#include "app/run/simulation.hpp"
 
 int main(int argc, char** argv) {
   if (argc != 2) {

@@ -5,7 +5,7 @@
 #include <functional>
 #include <vector>
 
-#include "model/modal_analysis.hpp"
+#include "model/bridge/modal_analysis.hpp"
 
 namespace monovbi::testing {
 

@@ -6,7 +6,7 @@
 
 #include <gtest/gtest.h>
 
-#include "app/simulation.hpp"
+#include "app/run/simulation.hpp"
 
 namespace monovbi::testing {
 

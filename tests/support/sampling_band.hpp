@@ -2,7 +2,7 @@
 // A sampling specification over [0, length] for a wavelength band, as the irregularity
 // tests use it.
 
-#include "model/irregularity.hpp"
+#include "model/track/irregularity.hpp"
 
 namespace monovbi::testing {
 

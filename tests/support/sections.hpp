@@ -1,7 +1,7 @@
 #pragma once
 // Sections used by several tests.
 
-#include "model/section.hpp"
+#include "model/bridge/section.hpp"
 
 namespace monovbi::testing {
 

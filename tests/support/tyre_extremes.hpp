@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "model/csv.hpp"
+#include "model/track/csv.hpp"
 
 namespace monovbi::testing {
 

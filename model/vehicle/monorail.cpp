@@ -1,0 +1,274 @@
+#include "model/vehicle/monorail.hpp"
+
+#include <array>
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+namespace monovbi {
+
+MonorailCarParameters chongqing_jiaoxin_car(bool head, double passenger_density, double passenger_mass) {
+  MonorailCarParameters car;
+  car.empty_mass = head ? 26300.0 : 25900.0;  // [S]
+  car.length = head ? 15.5 : 14.6;            // [S]
+  constexpr double standing_share = 0.7;      // [E] of the floor area
+  car.passenger_mass = passenger_density * passenger_mass * standing_share * car.length * car.width;
+  return car;
+}
+
+namespace {
+
+using Field = double MonorailCarParameters::*;
+const std::vector<std::pair<std::string, Field>>& parameter_table() {
+  static const std::vector<std::pair<std::string, Field>> table{
+      {"empty_mass", &MonorailCarParameters::empty_mass},
+      {"passenger_mass", &MonorailCarParameters::passenger_mass},
+      {"bogie_mass", &MonorailCarParameters::bogie_mass},
+      {"body_roll_inertia_per_kg", &MonorailCarParameters::body_roll_inertia_per_kg},
+      {"body_pitch_inertia_per_kg", &MonorailCarParameters::body_pitch_inertia_per_kg},
+      {"body_yaw_inertia_per_kg", &MonorailCarParameters::body_yaw_inertia_per_kg},
+      {"bogie_roll_inertia", &MonorailCarParameters::bogie_roll_inertia},
+      {"bogie_pitch_inertia", &MonorailCarParameters::bogie_pitch_inertia},
+      {"bogie_yaw_inertia", &MonorailCarParameters::bogie_yaw_inertia},
+      {"length", &MonorailCarParameters::length},
+      {"width", &MonorailCarParameters::width},
+      {"bogie_half_distance", &MonorailCarParameters::bogie_half_distance},
+      {"axle_half_spacing", &MonorailCarParameters::axle_half_spacing},
+      {"running_tyre_half_track", &MonorailCarParameters::running_tyre_half_track},
+      {"guide_half_spacing", &MonorailCarParameters::guide_half_spacing},
+      {"air_spring_half_spacing", &MonorailCarParameters::air_spring_half_spacing},
+      {"bogie_cg_height", &MonorailCarParameters::bogie_cg_height},
+      {"air_spring_height", &MonorailCarParameters::air_spring_height},
+      {"body_cg_height", &MonorailCarParameters::body_cg_height},
+      {"traction_height", &MonorailCarParameters::traction_height},
+      {"floor_height", &MonorailCarParameters::floor_height},
+      {"guide_depth", &MonorailCarParameters::guide_depth},
+      {"stabilising_depth", &MonorailCarParameters::stabilising_depth},
+      {"running_stiffness", &MonorailCarParameters::running_stiffness},
+      {"running_damping", &MonorailCarParameters::running_damping},
+      {"cornering_stiffness", &MonorailCarParameters::cornering_stiffness},
+      {"aligning_stiffness", &MonorailCarParameters::aligning_stiffness},
+      {"adhesion_coefficient", &MonorailCarParameters::adhesion_coefficient},
+      {"guide_stiffness", &MonorailCarParameters::guide_stiffness},
+      {"guide_damping", &MonorailCarParameters::guide_damping},
+      {"guide_preload", &MonorailCarParameters::guide_preload},
+      {"stabilising_stiffness", &MonorailCarParameters::stabilising_stiffness},
+      {"stabilising_damping", &MonorailCarParameters::stabilising_damping},
+      {"stabilising_preload", &MonorailCarParameters::stabilising_preload},
+      {"air_vertical_stiffness", &MonorailCarParameters::air_vertical_stiffness},
+      {"air_lateral_stiffness", &MonorailCarParameters::air_lateral_stiffness},
+      {"air_vertical_damping", &MonorailCarParameters::air_vertical_damping},
+      {"air_lateral_damping", &MonorailCarParameters::air_lateral_damping}};
+  return table;
+}
+
+}  // namespace
+
+double* monorail_parameter(MonorailCarParameters& car, std::string_view name) {
+  for (const auto& [field, member] : parameter_table())
+    if (field == name) return &(car.*member);
+  return nullptr;
+}
+
+const std::vector<std::string>& monorail_parameter_names() {
+  static const std::vector<std::string> names = [] {
+    std::vector<std::string> all;
+    for (const auto& entry : parameter_table()) all.push_back(entry.first);
+    return all;
+  }();
+  return names;
+}
+
+namespace {
+
+/// Weights of a point's displacement along a direction on one rigid body's five DOFs
+/// [y, z, roll, pitch, yaw]: u = (·, y, z) + (φ, θ, ψ) × (a, b, c) for the point at (a, b, c)
+/// from the centre of gravity, projected on d = (0, d_y, d_z).
+std::array<double, 5> point_weights(double a, double b, double c, double d_y, double d_z) {
+  // (φ,θ,ψ) × (a,b,c) = (θc − ψb, ψa − φc, φb − θa)
+  return {d_y, d_z, -d_y * c + d_z * b, -d_z * a, d_y * a};
+}
+
+}  // namespace
+
+VehicleBody::Point monorail_body_point(const MonorailCarParameters& p, int car, std::string name, double x, double y,
+                                       double z) {
+  const Index body = monorail_body_dof(car, 0);
+  const double c = z - p.body_cg_height;
+  const auto vertical = point_weights(x, y, c, 0, 1), lateral = point_weights(x, y, c, 1, 0);
+  VehicleBody::Point point{std::move(name), {}, {}};
+  for (int d = 0; d < 5; ++d) {
+    if (vertical[d] != 0.0) point.vertical.push_back({body + d, vertical[d]});
+    if (lateral[d] != 0.0) point.lateral.push_back({body + d, lateral[d]});
+  }
+  return point;
+}
+
+SecondaryTravel monorail_secondary_travel(const MonorailCarParameters& p, int car, int bogie) {
+  const Index body = monorail_body_dof(car, 0), frame = monorail_bogie_dof(car, bogie, 0);
+  const double x = bogie == 0 ? p.bogie_half_distance : -p.bogie_half_distance;  // from the body CG, forward
+  // The air springs' seat height, from each one's centre of gravity, as the springs see it.
+  const auto on_body = point_weights(x, 0.0, p.air_spring_height - p.body_cg_height, 1, 0);
+  const auto on_bogie = point_weights(0.0, 0.0, p.air_spring_height - p.bogie_cg_height, 1, 0);
+  SecondaryTravel travel;
+  for (int d = 0; d < 5; ++d) {
+    if (on_body[d] != 0.0) travel.lateral.push_back({body + d, on_body[d]});
+    if (on_bogie[d] != 0.0) travel.lateral.push_back({frame + d, -on_bogie[d]});
+  }
+  travel.roll = {{body + kRoll, 1.0}, {frame + kRoll, -1.0}};
+  return travel;
+}
+
+namespace {
+
+struct TrainBuilder {
+  Index unknowns = 0;
+  std::vector<Triplet> stiffness, damping;
+  VehicleModel vehicle;
+
+  /// An air spring (stiffness k, damping c along d) between body point and bogie point.
+  void spring(Index body, const std::array<double, 5>& at_body, Index bogie, const std::array<double, 5>& at_bogie,
+              double k, double c) {
+    std::vector<std::pair<Index, double>> D;
+    for (int i = 0; i < 5; ++i) {
+      if (at_body[i] != 0.0) D.push_back({body + i, at_body[i]});
+      if (at_bogie[i] != 0.0) D.push_back({bogie + i, -at_bogie[i]});
+    }
+    for (auto [i, wi] : D)
+      for (auto [j, wj] : D) {
+        stiffness.emplace_back(i, j, k * wi * wj);
+        damping.emplace_back(i, j, c * wi * wj);
+      }
+  }
+
+  void tyre(const BogieId& on, std::string name, double offset, double lever, ContactSurface surface,
+            Index bogie, const std::array<double, 5>& w, double k, double c, double preload) {
+    ContactPoint contact;
+    contact.name = std::move(name);
+    contact.bogie = on;
+    contact.offset = offset;
+    contact.lever = lever;
+    contact.surface = surface;
+    for (int i = 0; i < 5; ++i)
+      if (w[i] != 0.0) contact.vehicle_weights.push_back({bogie + i, w[i]});
+    contact.stiffness = k, contact.damping = c, contact.preload = preload;
+    vehicle.contacts.push_back(std::move(contact));
+  }
+};
+
+}  // namespace
+
+VehicleModel make_monorail_train(const std::vector<MonorailCarParameters>& cars, double speed, double axis_depth) {
+  if (cars.empty()) throw std::invalid_argument("a train needs at least one car");
+  TrainBuilder b;
+  b.vehicle.description = fmt::format("{}-car straddle-monorail train", cars.size());
+  b.vehicle.motion = MotionLaw::constant(speed);
+  const Index n = static_cast<Index>(cars.size()) * kMonorailDofsPerCar;
+  b.vehicle.mass = Vector::Zero(n);
+  static constexpr const char* dof_names[] = {"uy", "uz", "roll", "pitch", "yaw"};
+
+  // Stations: the leading contact (car 1's front guide tyre) is at offset 0; car k's body
+  // centre lies half its length behind its front, the cars' bodies end to end.
+  const double lead = cars[0].length / 2 - cars[0].bogie_half_distance - cars[0].guide_half_spacing;
+  double car_front = 0.0;
+  for (std::size_t k = 0; k < cars.size(); ++k) {
+    const MonorailCarParameters& p = cars[k];
+    const int car = static_cast<int>(k);
+    const double body_offset = car_front + p.length / 2 - lead;  // behind the leading contact
+    car_front += p.length;
+    const Index body = monorail_body_dof(car, 0);
+    const double M = p.body_mass();
+    const std::array<double, 5> body_mass{M, M, p.body_roll_inertia_per_kg * M, p.body_pitch_inertia_per_kg * M,
+                                          p.body_yaw_inertia_per_kg * M};
+    for (int d = 0; d < 5; ++d) b.vehicle.mass[body + d] = body_mass[d];
+    b.vehicle.curving_bodies.push_back({body, body_offset, M, body_mass[kRoll], body_mass[kYaw],
+                                        axis_depth + p.body_cg_height});
+    const std::string car_name = fmt::format("car{}", k + 1);
+    VehicleBody reported{car_name, body + kVertical, body + kLateral, body + kRoll, body + kPitch};
+    for (int j = 0; j < 2; ++j)  // the floor above each bogie
+      reported.points.push_back(monorail_body_point(p, car, fmt::format("floor{}", j + 1),
+                                                    j == 0 ? p.bogie_half_distance : -p.bogie_half_distance, 0.0,
+                                                    p.floor_height));
+    b.vehicle.bodies.push_back(std::move(reported));
+    for (int d = 0; d < 5; ++d) b.vehicle.unknown_names.push_back(fmt::format("{} body {}", car_name, dof_names[d]));
+    // A speed change at a: the body's d'Alembert force −M·a at its centre of gravity is held
+    // by the two bogies at the traction height, M·a/2 each; the pair pitches it by
+    // (traction − CG height)·M·a (a force F along x at height c above the CG: moment c·F).
+    b.vehicle.tangential_loads.push_back({body + kPitch, (p.traction_height - p.body_cg_height) * M});
+
+    for (int j = 0; j < 2; ++j) {
+      const Index bogie = monorail_bogie_dof(car, j, 0);
+      const double x = j == 0 ? p.bogie_half_distance : -p.bogie_half_distance;  // from the body CG, forward
+      const double bogie_offset = body_offset - x;
+      const std::array<double, 5> bogie_mass{p.bogie_mass, p.bogie_mass, p.bogie_roll_inertia, p.bogie_pitch_inertia,
+                                             p.bogie_yaw_inertia};
+      for (int d = 0; d < 5; ++d) b.vehicle.mass[bogie + d] = bogie_mass[d];
+      b.vehicle.curving_bodies.push_back({bogie, bogie_offset, p.bogie_mass, p.bogie_roll_inertia, p.bogie_yaw_inertia,
+                                          axis_depth + p.bogie_cg_height});
+      const BogieId bogie_id{car + 1, j + 1};
+      const std::string bogie_name = bogie_id.name();
+      for (int d = 0; d < 5; ++d) b.vehicle.unknown_names.push_back(fmt::format("{} {}", bogie_name, dof_names[d]));
+
+      // Air springs at (±x ahead, ±b₃, seat height) between body and bogie, vertical and lateral.
+      const double body_c = p.air_spring_height - p.body_cg_height, bogie_c = p.air_spring_height - p.bogie_cg_height;
+      for (double side : {1.0, -1.0}) {
+        const double y = side * p.air_spring_half_spacing;
+        b.spring(body, point_weights(x, y, body_c, 0, 1), bogie, point_weights(0, y, bogie_c, 0, 1),
+                 p.air_vertical_stiffness, p.air_vertical_damping);
+        b.spring(body, point_weights(x, y, body_c, 1, 0), bogie, point_weights(0, y, bogie_c, 1, 0),
+                 p.air_lateral_stiffness, p.air_lateral_damping);
+      }
+
+      // Running tyres: two axles at ±a, two tyres side by side, on the running surface.
+      const double static_load = (M / 2 + p.bogie_mass) * kGravity / 4;
+      const double contact_c = -p.bogie_cg_height;
+      // A speed change at a: the bogie takes its own −m·a at its centre of gravity and the
+      // body's −M·a/2 at the traction height; its running tyres carry both into the beam, in
+      // the share of their static loads (equal here), at the running surface.
+      const double carried = (M / 2 + p.bogie_mass) / 4;  // kg per running tyre
+      b.vehicle.tangential_loads.push_back(
+          {bogie + kPitch, (p.traction_height - p.bogie_cg_height) * (-M / 2) + 4 * contact_c * carried});
+      for (double a : {p.axle_half_spacing, -p.axle_half_spacing})
+        for (double side : {1.0, -1.0}) {
+          const std::string where = fmt::format("{}_{}", a > 0 ? "front" : "rear", side > 0 ? "left" : "right");
+          b.tyre(bogie_id, fmt::format("{}.running.{}", bogie_name, where), bogie_offset - a, a,
+                 {ContactSurface::Kind::running, Side::left, 0.0, side * p.running_tyre_half_track}, bogie,
+                 point_weights(a, side * p.running_tyre_half_track, contact_c, 0, 1), p.running_stiffness,
+                 p.running_damping, static_load);
+          b.vehicle.contacts.back().longitudinal_mass = carried;
+          RollingTyre rolling{fmt::format("{}.running.{}.lateral", bogie_name, where), b.vehicle.contacts.size() - 1};
+          const auto lateral = point_weights(a, side * p.running_tyre_half_track, contact_c, 1, 0);
+          for (int d = 0; d < 5; ++d)
+            if (lateral[d] != 0.0) rolling.lateral_weights.push_back({bogie + d, lateral[d]});
+          rolling.heading = bogie + kYaw;
+          rolling.cornering_stiffness = p.cornering_stiffness, rolling.aligning_stiffness = p.aligning_stiffness;
+          b.vehicle.rolling_tyres.push_back(std::move(rolling));
+        }
+      // Guide tyres (two a side, at ±a_g) and stabilising tyres (one a side, at the
+      // bogie centre) press on the side faces along their outward normals, with preload.
+      for (double a : {p.guide_half_spacing, -p.guide_half_spacing})
+        for (Side side : {Side::left, Side::right}) {
+          const double d_y = side == Side::left ? 1.0 : -1.0;
+          const std::string where = fmt::format("{}_{}", a > 0 ? "front" : "rear", side == Side::left ? "left" : "right");
+          b.tyre(bogie_id, fmt::format("{}.guide.{}", bogie_name, where), bogie_offset - a, a,
+                 {ContactSurface::Kind::guide_face, side, p.guide_depth}, bogie,
+                 point_weights(a, 0.0, -(p.bogie_cg_height + p.guide_depth), d_y, 0), p.guide_stiffness,
+                 p.guide_damping, p.guide_preload);
+        }
+      for (Side side : {Side::left, Side::right}) {
+        const double d_y = side == Side::left ? 1.0 : -1.0;
+        b.tyre(bogie_id, fmt::format("{}.stabilising.{}", bogie_name, side == Side::left ? "left" : "right"), bogie_offset, 0.0,
+               {ContactSurface::Kind::stabilising_face, side, p.stabilising_depth}, bogie,
+               point_weights(0.0, 0.0, -(p.bogie_cg_height + p.stabilising_depth), d_y, 0),
+               p.stabilising_stiffness, p.stabilising_damping, p.stabilising_preload);
+      }
+    }
+  }
+  b.vehicle.stiffness.resize(n, n);
+  b.vehicle.stiffness.setFromTriplets(b.stiffness.begin(), b.stiffness.end());
+  b.vehicle.damping.resize(n, n);
+  b.vehicle.damping.setFromTriplets(b.damping.begin(), b.damping.end());
+  return b.vehicle;
+}
+
+}  // namespace monovbi
