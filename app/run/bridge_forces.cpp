@@ -63,8 +63,9 @@ void BridgeForces::append_all(const FullBridgeState& state, const Vector& f_full
 
 void BridgeForces::read(const CoupledSystem& system, double t, const Vector& u, const Vector& v, const Vector& a,
                         std::vector<double>& values) const {
-  recovery_->recover(system, t, u, v, a, scratch_);
-  read(scratch_, values);
+  RecoveredBridge recovered;  // of this call alone: a const BridgeForces is shared between runs
+  recovery_->recover(system, t, u, v, a, recovered);
+  read(recovered, values);
 }
 
 void BridgeForces::read(const RecoveredBridge& bridge, std::vector<double>& values) const {

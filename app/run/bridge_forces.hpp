@@ -57,7 +57,6 @@ class BridgeForces {
   std::vector<std::string> columns_;
   std::vector<std::string_view> units_;
   std::vector<double> self_weight_;
-  mutable RecoveredBridge scratch_;
 };
 
 }  // namespace monovbi

@@ -345,13 +345,21 @@ class StaticSolver {
 }  // namespace
 
 Vector Simulation::initial_state() const {
+  CoupledSystem system = *system_;  // the static solve sets the tyres' contact modes
+  return initial_state(system);
+}
+
+Vector Simulation::initial_state(CoupledSystem& system) {
   // At rest in the static equilibrium at t = 0. Zero for the validation vehicles (the
   // contact sits on a support); for a train, its steady-curving state on the rigid approach
   // track, so that no transient starts with the run.
-  return StaticSolver(*system_).solve(0.0);
+  return StaticSolver(system).solve(0.0);
 }
 
-Vector Simulation::static_state(double t) const { return StaticSolver(*system_).solve(t); }
+Vector Simulation::static_state(double t) const {
+  CoupledSystem system = *system_;
+  return StaticSolver(system).solve(t);
+}
 
 std::string_view Simulation::Probe::unit() const {
   switch (quantity) {
@@ -475,14 +483,18 @@ RunResult Simulation::start_result(std::string solver_name) const {
 }
 
 RunResult Simulation::run(const IntegratorOptions& solver, const Observer& also) const {
+  // A system of the run's own: the static solve and the integrator set its tyres' contact
+  // modes and fill its caches, and one Simulation may run on several threads at once.
+  CoupledSystem system = *system_;
   RunResult result = start_result(solver.name);
   const Observer observe = [&](double t, const Vector& u, const Vector& v, const Vector& a) {
-    record(*system_, t, u, v, a, result);
+    record(system, t, u, v, a, result);
     if (also) also(t, u, v, a);
   };
-  const Vector zero = Vector::Zero(system_->size());
+  const Vector zero = Vector::Zero(system.size());
   auto integrator = make_integrator(solver);
-  result.counters = integrator->integrate(*system_, initial_state(), zero, output_times(), observe);
+  const Vector start = initial_state(system);
+  result.counters = integrator->integrate(system, start, zero, output_times(), observe);
   return result;
 }
 

@@ -124,6 +124,8 @@ class Simulation {
   void add_travel_probes();
   void add_force_sums();
   [[nodiscard]] RunResult start_result(std::string solver_name) const;
+  /// The static equilibrium at t = 0 of `system`, whose contact modes it leaves set for a run.
+  [[nodiscard]] static Vector initial_state(CoupledSystem& system);
   /// One history row (and tyres row) of `system` (this one's, or the crawl's) at time t.
   void record(const CoupledSystem& system, double t, const Vector& u, const Vector& v, const Vector& a,
               RunResult& result) const;
@@ -135,7 +137,9 @@ class Simulation {
   std::shared_ptr<const Bridge> bridge_;
   std::shared_ptr<const ReducedBridge> reduced_;  // null: the full model
   std::shared_ptr<const TrackIrregularity> irregularity_;
-  std::unique_ptr<CoupledSystem> system_;
+  /// The model as built, never changed: each run, static solve and crawl works on a copy (or
+  /// a system of its own), so that a const Simulation may be shared between threads.
+  std::unique_ptr<const CoupledSystem> system_;
   std::vector<Probe> probes_;
   /// RunResult::suspension_travel's readings, in its order.
   std::vector<Probe> travel_probes_;
