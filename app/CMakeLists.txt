@@ -5,7 +5,7 @@ add_library(monovbi_app
   # A run: the coupled model in time, its probes and forces, its range checks; modes and samples.
   run/simulation.cpp run/bridge_forces.cpp run/range_checks.cpp run/progress_line.cpp run/studies.cpp
   # The files a run writes.
-  output/output.cpp output/comfort_summary.cpp output/vtk_writer.cpp output/provenance.cpp
+  output/output.cpp output/output_file.cpp output/comfort_summary.cpp output/vtk_writer.cpp output/provenance.cpp
   # Checks against closed forms, measured records, other codes and a refined rerun.
   validate/measured.cpp validate/validate.cpp validate/history_check.cpp validate/error_estimate.cpp
   # Many runs: the sweep table, threads, processes and MPI.

@@ -18,6 +18,7 @@
 #include "app/scenario/data_directory.hpp"
 #include "app/validate/error_estimate.hpp"
 #include "app/output/output.hpp"
+#include "app/output/output_file.hpp"
 #include "app/run/progress_line.hpp"
 #include "app/output/provenance.hpp"
 #include "app/run/range_checks.hpp"
@@ -38,6 +39,7 @@ using namespace monovbi;
 
 constexpr int kBadInput = 2;
 constexpr int kSolverFailure = 3;
+constexpr int kOutputFailure = 5;  // a result file that cannot be written
 
 struct RunArguments {
   std::string scenario;
@@ -89,17 +91,23 @@ struct ModesArguments {
 /// The vehicle's own modes on a rigid track: M ü + (K_suspension + Σ k BᵀB) u = 0, each
 /// named by the DOF with the largest share of its modal mass.
 int vehicle_modes_command(const ModesArguments& args, const Scenario& scenario) {
-  const auto [unknown_names, modes] = vehicle_modes_on_rigid_track(scenario);
+  // Named, not bound: the writers' lambdas capture them.
+  const auto named = vehicle_modes_on_rigid_track(scenario);
+  const auto& unknown_names = named.unknown_names;
+  const auto& modes = named.modes;
   const auto dir = output_dir(args.out, scenario, "modes");
-  std::filesystem::create_directories(dir);
-  std::ofstream table(dir / "vehicle_modes.csv");
-  fmt::print(table, "mode,frequency_hz,dominant_dof,share\n");
+  const std::size_t shown = std::min<std::size_t>(static_cast<std::size_t>(args.count), modes.size());
   fmt::print("{:>5}{:>14}  {:<28}{:>8}\n", "mode", "frequency_hz", "dominant DOF", "share");
-  for (std::size_t j = 0; j < std::min<std::size_t>(static_cast<std::size_t>(args.count), modes.size()); ++j) {
-    const VehicleMode& m = modes[j];
-    fmt::print("{:>5}{:>14.5f}  {:<28}{:>8.3f}\n", j + 1, m.frequency_hz, unknown_names[m.dominant], m.share);
-    fmt::print(table, "{},{:.10g},{},{:.6f}\n", j + 1, m.frequency_hz, unknown_names[m.dominant], m.share);
-  }
+  for (std::size_t j = 0; j < shown; ++j)
+    fmt::print("{:>5}{:>14.5f}  {:<28}{:>8.3f}\n", j + 1, modes[j].frequency_hz, unknown_names[modes[j].dominant],
+               modes[j].share);
+  make_output_directory(dir);
+  write_atomically(dir / "vehicle_modes.csv", [&](std::ostream& table) {
+    fmt::print(table, "mode,frequency_hz,dominant_dof,share\n");
+    for (std::size_t j = 0; j < shown; ++j)
+      fmt::print(table, "{},{:.10g},{},{:.6f}\n", j + 1, modes[j].frequency_hz, unknown_names[modes[j].dominant],
+                 modes[j].share);
+  });
   fmt::print("\nwrote {}/vehicle_modes.csv (the vehicle alone on a rigid track)\n", dir.string());
   return 0;
 }
@@ -199,20 +207,18 @@ int irregularity_command(const IrregularityArguments& args) {
   const std::vector<double>&x = sample.x, &vertical = sample.vertical, &lateral = sample.lateral;
   const std::size_t samples = x.size();
   const auto dir = output_dir(args.out, scenario, "irregularity");
-  std::filesystem::create_directories(dir);
-  {
-    std::ofstream out(dir / "profile.csv");
+  make_output_directory(dir);
+  write_atomically(dir / "profile.csv", [&](std::ostream& out) {
     fmt::print(out, "x,vertical,lateral\n");
     for (std::size_t i = 0; i < samples; ++i) fmt::print(out, "{:.6f},{:.9e},{:.9e}\n", x[i], vertical[i], lateral[i]);
-  }
+  });
   const PsdEstimate &v = sample.vertical_psd, &l = sample.lateral_psd;
-  {
-    std::ofstream out(dir / "psd.csv");
+  write_atomically(dir / "psd.csv", [&](std::ostream& out) {
     fmt::print(out, "omega,vertical_welch,vertical_target,lateral_welch,lateral_target\n");
     for (std::size_t m = 1; m < v.omega.size(); ++m)
       fmt::print(out, "{:.8g},{:.8g},{:.8g},{:.8g},{:.8g}\n", v.omega[m], v.density[m], sample.vertical_target[m],
                  l.density[m], sample.lateral_target[m]);
-  }
+  });
   fmt::print("irregularity of {}: vertical \"{}\", lateral \"{}\", seed {}, wavelengths {}–{} m\n", scenario.name,
              spec.measured ? "measured" : spec.vertical, spec.measured ? "measured" : spec.lateral, spec.seed,
              spec.wavelength_min, spec.wavelength_max);
@@ -230,7 +236,9 @@ int modes_command(const ModesArguments& args) {
   const Scenario scenario = load_scenario(args.scenario, overrides_from(args.sets, ""), /*allow_large_output=*/true);
   if (args.count < 1) throw ScenarioError(fmt::format("--count {}: must be at least 1", args.count));
   if (args.vehicle) return vehicle_modes_command(args, scenario);
-  const auto [unknown_names, modes] = bridge_modes(scenario, args.count);
+  const auto named = bridge_modes(scenario, args.count);
+  const auto& unknown_names = named.unknown_names;  // captured below
+  const auto& modes = named.modes;
 
   fmt::print("{:>5}{:>14}  {:<10}{:>10}{:>10}{:>10}{:>10}{:>10}\n", "mode", "frequency_hz", "kind", "vertical",
              "lateral", "torsional", "axial", "pier");
@@ -240,22 +248,24 @@ int modes_command(const ModesArguments& args) {
                to_string(m.kind), m.vertical_share, m.lateral_share, m.torsional_share, m.axial_share, m.pier_share);
   }
   const auto dir = output_dir(args.out, scenario, "modes");
-  std::filesystem::create_directories(dir);
-  std::ofstream table(dir / "modes.csv");
-  fmt::print(table, "mode,frequency_hz,kind,vertical_share,lateral_share,torsional_share,axial_share,pier_share\n");
-  for (std::size_t j = 0; j < modes.size(); ++j)
-    fmt::print(table, "{},{:.10g},{},{:.6f},{:.6f},{:.6f},{:.6f},{:.6f}\n", j + 1, modes[j].frequency_hz,
-               to_string(modes[j].kind), modes[j].vertical_share, modes[j].lateral_share, modes[j].torsional_share,
-               modes[j].axial_share, modes[j].pier_share);
-  std::ofstream shapes(dir / "mode_shapes.csv");
-  fmt::print(shapes, "unknown");
-  for (std::size_t j = 0; j < modes.size(); ++j) fmt::print(shapes, ",mode{}", j + 1);
-  fmt::print(shapes, "\n");
-  for (std::size_t i = 0; i < unknown_names.size(); ++i) {
-    fmt::print(shapes, "{}", unknown_names[i]);
-    for (const Mode& m : modes) fmt::print(shapes, ",{:.8g}", m.shape[static_cast<Index>(i)]);
+  make_output_directory(dir);
+  write_atomically(dir / "modes.csv", [&](std::ostream& table) {
+    fmt::print(table, "mode,frequency_hz,kind,vertical_share,lateral_share,torsional_share,axial_share,pier_share\n");
+    for (std::size_t j = 0; j < modes.size(); ++j)
+      fmt::print(table, "{},{:.10g},{},{:.6f},{:.6f},{:.6f},{:.6f},{:.6f}\n", j + 1, modes[j].frequency_hz,
+                 to_string(modes[j].kind), modes[j].vertical_share, modes[j].lateral_share, modes[j].torsional_share,
+                 modes[j].axial_share, modes[j].pier_share);
+  });
+  write_atomically(dir / "mode_shapes.csv", [&](std::ostream& shapes) {
+    fmt::print(shapes, "unknown");
+    for (std::size_t j = 0; j < modes.size(); ++j) fmt::print(shapes, ",mode{}", j + 1);
     fmt::print(shapes, "\n");
-  }
+    for (std::size_t i = 0; i < unknown_names.size(); ++i) {
+      fmt::print(shapes, "{}", unknown_names[i]);
+      for (const Mode& m : modes) fmt::print(shapes, ",{:.8g}", m.shape[static_cast<Index>(i)]);
+      fmt::print(shapes, "\n");
+    }
+  });
   fmt::print("\nwrote {}/modes.csv and mode_shapes.csv (shapes mass-normalised, per unknown)\n", dir.string());
   return 0;
 }
@@ -374,6 +384,9 @@ int main(int argc, char** argv) {
   } catch (const ModeLimitError& e) {  // a limit of the modal analysis: the input asks too much
     fmt::print(std::cerr, "error: {}\n", e.what());
     return kBadInput;
+  } catch (const OutputError& e) {  // a full disk, an unwritable folder: nothing partial is left
+    fmt::print(std::cerr, "error: {}\n", e.what());
+    return kOutputFailure;
   } catch (const SolverError& e) {
     fmt::print(std::cerr, "solver failure at t = {:.9g} s{}{}: {}\n", e.time,
                e.component.empty() ? "" : " in " + e.component, e.flag.empty() ? "" : " [" + e.flag + "]", e.what());

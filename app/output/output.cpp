@@ -1,6 +1,7 @@
 #include "app/output/output.hpp"
 
 #include "app/output/comfort_summary.hpp"
+#include "app/output/output_file.hpp"
 #include "app/output/provenance.hpp"
 #include "app/run/range_checks.hpp"
 #include "app/run/tyre_forces.hpp"
@@ -19,17 +20,6 @@
 namespace monovbi {
 
 namespace {
-
-void write_atomically(const std::filesystem::path& path, const std::function<void(std::ostream&)>& write) {
-  const std::filesystem::path temporary = path.string() + ".partial";
-  {
-    std::ofstream out(temporary);
-    if (!out) throw std::runtime_error("cannot write " + temporary.string());
-    write(out);
-    if (!out.flush()) throw std::runtime_error("cannot write " + temporary.string());
-  }
-  std::filesystem::rename(temporary, path);
-}
 
 /// The row with each −0 made +0, so that a zero is written "0", never "-0" (−0 + 0 = +0).
 std::vector<double> without_negative_zeros(std::vector<double> row) {
@@ -196,7 +186,7 @@ void write_hdf5_file(const std::filesystem::path& dir, const RunResult& result, 
   if (output.history == HistoryFile::csv) tables.push_back({"history", &result.history, 10});
   if (!result.tyres.columns.empty() && output.tyres) tables.push_back({"tyres", &result.tyres, 8});
   if (tables.empty()) {
-    std::filesystem::remove(path);  // an earlier run's
+    remove_output_file(path);  // an earlier run's
     return;
   }
   nlohmann::ordered_json provenance = summary.contains("provenance") ? summary["provenance"] : nlohmann::ordered_json();
@@ -204,12 +194,14 @@ void write_hdf5_file(const std::filesystem::path& dir, const RunResult& result, 
     provenance = {{"program", "monovbi"}, {"version", program_version()}, {"commit", source_commit()}};
   try {
     write_hdf5_results(temporary, tables, provenance);
-  } catch (...) {
+  } catch (const std::exception& e) {
     std::error_code ignored;
     std::filesystem::remove(temporary, ignored);
-    throw;
+    throw OutputError(e.what());  // names the file and the HDF5 call that failed
   }
-  std::filesystem::rename(temporary, path);
+  std::error_code renamed;
+  std::filesystem::rename(temporary, path, renamed);
+  if (renamed) throw OutputError(fmt::format("cannot write {}: {}", path.string(), renamed.message()));
 #else
   (void)result, (void)summary, (void)output;
   throw std::runtime_error(fmt::format("cannot write {}: this build of monovbi has no HDF5 (libhdf5-dev was not found "
@@ -221,16 +213,22 @@ void write_hdf5_file(const std::filesystem::path& dir, const RunResult& result, 
 
 void write_results(const std::filesystem::path& dir, const RunResult& result, const nlohmann::ordered_json& summary,
                    const OutputSpec& output) {
-  std::filesystem::create_directories(dir);
+  make_output_directory(dir);
+  // summary.json goes first and comes back last: a folder without one holds no complete run,
+  // whatever of this run's files a full disk let through.
+  remove_output_file(dir / "summary.json");
+  const auto write_summary = [&] {
+    write_atomically(dir / "summary.json", [&](std::ostream& out) { out << summary.dump(2) << '\n'; });
+  };
   if (output.format == OutputFormat::hdf5) {
     write_hdf5_file(dir, result, summary, output);
     // An earlier run's CSV files, which this run's results would seem to include.
-    std::filesystem::remove(dir / "history.csv");
-    std::filesystem::remove(dir / "tyres.csv");
-    write_atomically(dir / "summary.json", [&](std::ostream& out) { out << summary.dump(2) << '\n'; });
+    remove_output_file(dir / "history.csv");
+    remove_output_file(dir / "tyres.csv");
+    write_summary();
     return;
   }
-  std::filesystem::remove(dir / "results.h5");  // an earlier run's, in the other format
+  remove_output_file(dir / "results.h5");  // an earlier run's, in the other format
   if (output.history == HistoryFile::csv)
     write_atomically(dir / "history.csv", [&](std::ostream& out) {
       const History& h = result.history;
@@ -238,15 +236,15 @@ void write_results(const std::filesystem::path& dir, const RunResult& result, co
       for (const auto& row : h.rows) fmt::print(out, "{:.10g}\n", fmt::join(without_negative_zeros(row), ","));
     });
   else
-    std::filesystem::remove(dir / "history.csv");  // an earlier run's
+    remove_output_file(dir / "history.csv");  // an earlier run's
   if (!result.tyres.columns.empty() && output.tyres)
     write_atomically(dir / "tyres.csv", [&](std::ostream& out) {
       fmt::print(out, "{}\n", fmt::join(result.tyres.columns, ","));
       for (const auto& row : result.tyres.rows) fmt::print(out, "{:.8g}\n", fmt::join(without_negative_zeros(row), ","));
     });
   else
-    std::filesystem::remove(dir / "tyres.csv");  // an earlier run's, which this one's results would seem to include
-  write_atomically(dir / "summary.json", [&](std::ostream& out) { out << summary.dump(2) << '\n'; });
+    remove_output_file(dir / "tyres.csv");  // an earlier run's, which this one's results would seem to include
+  write_summary();
 }
 
 void print_amplification(std::ostream& out, const nlohmann::ordered_json& amplification) {

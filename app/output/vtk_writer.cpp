@@ -1,4 +1,5 @@
 #include "app/output/vtk_writer.hpp"
+#include "app/output/output_file.hpp"
 
 #include <algorithm>
 #include <array>
@@ -155,7 +156,7 @@ void VtkSeries::observe(double t, const Vector& u) {
   frames_.push_back(std::move(frame));
 }
 
-void VtkSeries::write_frame(const Frame& frame, const std::filesystem::path& file) const {
+void VtkSeries::write_frame(const Frame& frame, std::ostream& out) const {
   std::vector<Eigen::Vector3d> positions, displacements;
   std::vector<std::vector<std::size_t>> cells;
   std::vector<int> types, parts;
@@ -190,8 +191,6 @@ void VtkSeries::write_frame(const Frame& frame, const std::filesystem::path& fil
     parts.push_back(kPartCar);
   }
 
-  std::ofstream out(file);
-  if (!out) throw std::runtime_error(fmt::format("cannot write {}", file.string()));
   const auto vectors = [&](const std::vector<Eigen::Vector3d>& values) {
     for (const Eigen::Vector3d& x : values) fmt::print(out, "{:.9g} {:.9g} {:.9g}\n", x.x(), x.y(), x.z());
   };
@@ -219,23 +218,24 @@ void VtkSeries::write_frame(const Frame& frame, const std::filesystem::path& fil
   fmt::print(out, "</DataArray>\n<DataArray type=\"UInt8\" Name=\"types\" format=\"ascii\">\n");
   for (const int type : types) fmt::print(out, "{}\n", type);
   fmt::print(out, "</DataArray>\n</Cells>\n</Piece>\n</UnstructuredGrid>\n</VTKFile>\n");
-  if (!out) throw std::runtime_error(fmt::format("cannot write {}", file.string()));
 }
 
 std::filesystem::path VtkSeries::write() const {
-  std::filesystem::create_directories(options_.dir);
-  const std::filesystem::path collection = options_.dir / "series.pvd";
-  std::ofstream pvd(collection);
-  if (!pvd) throw std::runtime_error(fmt::format("cannot write {}", collection.string()));
-  fmt::print(pvd, "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\" byte_order=\"LittleEndian\">\n"
-                  "<Collection>\n");
+  make_output_directory(options_.dir);
+  std::vector<std::string> names;
   for (const Frame& frame : frames_) {
-    const std::string name = fmt::format("frame_{:06}.vtu", frame.row);
-    write_frame(frame, options_.dir / name);
-    fmt::print(pvd, "<DataSet timestep=\"{:.9g}\" group=\"\" part=\"0\" file=\"{}\"/>\n", frame.t, name);
+    names.push_back(fmt::format("frame_{:06}.vtu", frame.row));
+    write_atomically(options_.dir / names.back(), [&](std::ostream& out) { write_frame(frame, out); });
   }
-  fmt::print(pvd, "</Collection>\n</VTKFile>\n");
-  if (!pvd) throw std::runtime_error(fmt::format("cannot write {}", collection.string()));
+  // The collection last: it lists frames that are all written whole.
+  const std::filesystem::path collection = options_.dir / "series.pvd";
+  write_atomically(collection, [&](std::ostream& pvd) {
+    fmt::print(pvd, "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\" byte_order=\"LittleEndian\">\n"
+                    "<Collection>\n");
+    for (std::size_t k = 0; k < frames_.size(); ++k)
+      fmt::print(pvd, "<DataSet timestep=\"{:.9g}\" group=\"\" part=\"0\" file=\"{}\"/>\n", frames_[k].t, names[k]);
+    fmt::print(pvd, "</Collection>\n</VTKFile>\n");
+  });
   return collection;
 }
 

@@ -5,6 +5,7 @@
 
 #include <array>
 #include <filesystem>
+#include <ostream>
 #include <string>
 #include <vector>
 
@@ -53,7 +54,7 @@ class VtkSeries {
   void add_girder();
   void add_piers();
   void add_cars();
-  void write_frame(const Frame& frame, const std::filesystem::path& file) const;
+  void write_frame(const Frame& frame, std::ostream& out) const;
 
   const Simulation& simulation_;
   VtkOptions options_;

@@ -18,6 +18,7 @@
 #include <toml++/toml.h>
 
 #include "app/output/output.hpp"
+#include "app/output/output_file.hpp"
 #include "app/output/provenance.hpp"
 #include "app/run/range_checks.hpp"
 #include "app/scenario/toml_file.hpp"
@@ -43,12 +44,7 @@ double seconds_since(Clock::time_point start) {
 }
 
 void write_file_atomically(const fs::path& path, const std::string& content) {
-  const fs::path temporary = path.string() + ".partial";
-  {
-    std::ofstream out(temporary);
-    if (!out || !(out << content) || !out.flush()) throw std::runtime_error("cannot write " + temporary.string());
-  }
-  fs::rename(temporary, path);
+  write_atomically(path, [&](std::ostream& out) { out << content; });
 }
 
 /// What a resumed sweep must share with the run that made the folder: the base scenario's
@@ -90,7 +86,7 @@ void prepare_folder(const SweepDefinition& sweep, const SweepOptions& options) {
                                         std::string(part) == "scenario" ? "base scenario " + sweep.scenario.string()
                                                                         : std::string(part)));
   }
-  fs::create_directories(dir / "cases");
+  make_output_directory(dir / "cases");
   if (!occupied) {
     const nlohmann::ordered_json record{{"sweep_file", sweep.file.string()},
                                         {"scenario_file", sweep.scenario.string()},
@@ -116,7 +112,7 @@ CaseOutcome run_case(const SweepDefinition& sweep, const SweepCase& c, const fs:
   const auto start = Clock::now();
   const fs::path partial = cases_dir / (c.id + ".partial");
   fs::remove_all(partial);
-  fs::create_directories(partial);
+  make_output_directory(partial);
   const Scenario scenario = load_scenario(sweep.scenario, sweep.overrides(c));
   std::vector<std::string> assignments;  // the sweep's fixed keys, then the case's values
   for (const Override& o : sweep.overrides(c)) assignments.push_back(o.key + "=" + o.value);
@@ -140,11 +136,7 @@ CaseOutcome run_case(const SweepDefinition& sweep, const SweepCase& c, const fs:
   record["status"] = outcome.status;
   record["message"] = outcome.message;
   record["case_wall_s"] = outcome.wall_s;
-  {
-    std::ofstream out(partial / "case.json");
-    if (!out || !(out << record.dump(2) << '\n') || !out.flush())
-      throw std::runtime_error("cannot write " + (partial / "case.json").string());
-  }
+  write_file_atomically(partial / "case.json", record.dump(2) + '\n');
   fs::rename(partial, cases_dir / c.id);
   return outcome;
 }

@@ -1,4 +1,5 @@
 #include "app/validate/validate.hpp"
+#include "app/output/output_file.hpp"
 
 #include <fmt/format.h>
 #include <fmt/ostream.h>
@@ -245,11 +246,8 @@ std::vector<Comparison> analytical_cases(const std::filesystem::path& scenarios_
 }
 
 void write_validation_csv(const std::filesystem::path& dir, const std::vector<Comparison>& rows) {
-  std::filesystem::create_directories(dir);
-  const std::filesystem::path path = dir / "validation.csv", temporary = path.string() + ".partial";
-  {
-    std::ofstream out(temporary);
-    if (!out) throw std::runtime_error("cannot write " + temporary.string());
+  make_output_directory(dir);
+  write_atomically(dir / "validation.csv", [&](std::ostream& out) {
     fmt::print(out, "case,speed_kmh,quantity,unit,reference,simulated,error,relative_error,tolerance,pass,"
                "reference_error\n");
     for (const Comparison& r : rows) {
@@ -260,9 +258,7 @@ void write_validation_csv(const std::filesystem::path& dir, const std::vector<Co
                  error, r.reference != 0 ? fmt::format("{:.6g}", error / std::abs(r.reference)) : "", r.tolerance,
                  r.pass() ? "PASS" : "FAIL", r.reference_error ? fmt::format("{:.6g}", *r.reference_error) : "");
     }
-    if (!out.flush()) throw std::runtime_error("cannot write " + temporary.string());
-  }
-  std::filesystem::rename(temporary, path);
+  });
 }
 
 void print_validation(std::ostream& out, const std::vector<Comparison>& rows) {
