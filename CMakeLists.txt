@@ -15,6 +15,11 @@ option(MONOVBI_SLOW_TESTS "Register the slower validation tests (label slow)" OF
 option(MONOVBI_BUILD_BENCHMARKS "Build the Google Benchmark micro-benchmarks" ON)
 option(MONOVBI_FUZZ "Build the libFuzzer targets in fuzz/ (clang; ASan and UBSan)" OFF)
 option(MONOVBI_PYTHON "Build the Python module monovbi when pybind11 is found (docs/python.md)" ON)
+# Unity builds (several sources compiled as one): for the instrumented trees of scripts/test.sh
+# and scripts/fuzz.sh, whose compile time is mostly the same third-party headers parsed again
+# in every source. The Release tree keeps one object per source, as a contributor edits them.
+option(MONOVBI_UNITY "Compile the libraries and tests in unity batches (the sanitizer and fuzzing trees)" OFF)
+set(MONOVBI_UNITY_BATCH 8 CACHE STRING "Sources per unity batch when MONOVBI_UNITY is ON")
 
 if(MONOVBI_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
@@ -64,7 +69,11 @@ add_subdirectory(model)
 add_subdirectory(solvers)
 add_subdirectory(analysis)
 add_subdirectory(app)
-add_subdirectory(validation)
+# The programs behind docs/validation.md's tables: no test runs them, so the instrumented
+# trees do not build them.
+if(NOT MONOVBI_SANITIZE AND NOT MONOVBI_FUZZ)
+  add_subdirectory(validation)
+endif()
 # `cmake --install build --prefix P` and find_package(monovbi) (docs/install.md).
 include(cmake/monovbi_package.cmake)
 
@@ -80,4 +89,11 @@ if(MONOVBI_BUILD_BENCHMARKS)
 endif()
 if(MONOVBI_FUZZ)
   add_subdirectory(fuzz)
+endif()
+if(MONOVBI_UNITY)
+  foreach(target monovbi_model monovbi_solvers monovbi_analysis monovbi_app monovbi_tests)
+    if(TARGET ${target})
+      set_target_properties(${target} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE ${MONOVBI_UNITY_BATCH})
+    endif()
+  endforeach()
 endif()

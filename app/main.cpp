@@ -388,8 +388,7 @@ int main(int argc, char** argv) {
     fmt::print(std::cerr, "error: {}\n", e.what());
     return kOutputFailure;
   } catch (const SolverError& e) {
-    fmt::print(std::cerr, "solver failure at t = {:.9g} s{}{}: {}\n", e.time,
-               e.component.empty() ? "" : " in " + e.component, e.flag.empty() ? "" : " [" + e.flag + "]", e.what());
+    fmt::print(std::cerr, "{}\n", e.report());
     return kSolverFailure;
   } catch (const std::exception& e) {
     fmt::print(std::cerr, "error: {}\n", e.what());

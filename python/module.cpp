@@ -349,9 +349,7 @@ PYBIND11_MODULE(_monovbi, m) {
     } catch (const ModeLimitError& e) {  // bad input to the command too (exit 2)
       PyErr_SetString(scenario_error.ptr(), e.what());
     } catch (const SolverError& e) {  // the command's line, and its parts as attributes
-      const std::string line = fmt::format("solver failure at t = {:.9g} s{}{}: {}", e.time,
-                                           e.component.empty() ? "" : " in " + e.component,
-                                           e.flag.empty() ? "" : " [" + e.flag + "]", e.what());
+      const std::string line = e.report();
       py::object error = py::reinterpret_borrow<py::object>(solver_error)(line);
       error.attr("time") = e.time, error.attr("component") = e.component, error.attr("flag") = e.flag;
       PyErr_SetObject(solver_error.ptr(), error.ptr());

@@ -3,10 +3,17 @@
 #include <algorithm>
 #include <stdexcept>
 
+#include <fmt/format.h>
+
 #include "solvers/integrator_factories.hpp"
 #include "solvers/newmark_family.hpp"
 
 namespace monovbi {
+
+std::string SolverError::report() const {
+  return fmt::format("solver failure at t = {:.9g} s{}{}: {}", time, component.empty() ? "" : " in " + component,
+                     flag.empty() ? "" : " [" + flag + "]", what());
+}
 
 const std::vector<std::string>& integrator_names() {
   static const std::vector<std::string> names{"newmark-staggered", "newmark", "generalized-alpha",

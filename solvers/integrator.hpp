@@ -71,6 +71,9 @@ class SolverError : public std::runtime_error {
   double time;
   std::string component;  ///< unknown_name() of the worst component, or "" when unknown
   std::string flag;       ///< e.g. "IDA_CONV_FAIL", "COUPLING_NOT_CONVERGED"
+  /// "solver failure at t = T s in COMPONENT [FLAG]: message": the one line every front end
+  /// (the command, a sweep's case, the Python module) reports it in.
+  [[nodiscard]] std::string report() const;
 };
 
 class Integrator {

@@ -108,7 +108,7 @@ Simulation::Simulation(const Scenario& scenario) : scenario_(scenario) {
                                       scenario.reduction->modes_up_to, e.what()));
     }
   }
-  const double margin = 10.0;  // m, beyond the last contact
+  const double margin = kIrregularityMargin;
   const double travelled = std::max(default_duration(motion, length, full_length), end);
   const double last_station = std::isfinite(travelled) ? motion.station(travelled) : motion.station(end);
   irregularity_ = make_irregularity(scenario, motion.start_station() - length - margin, last_station + margin);

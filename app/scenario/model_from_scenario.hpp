@@ -19,6 +19,10 @@ double default_duration(const MotionLaw& motion, double train_length, double bri
 /// The monorail train's cars: the preset (head, middle…, head) with [vehicle.parameters].
 std::vector<MonorailCarParameters> monorail_cars(const VehicleSpec& spec);
 
+/// m: how far beyond the first and the last contact's stations the irregularity is sampled,
+/// at each end (the run's sampling and the scenario's size check read the same margin).
+inline constexpr double kIrregularityMargin = 10.0;
+
 /// The target spectrum of the scenario's vertical or lateral profile (none when smooth).
 Spectrum profile_spectrum(const Scenario& scenario, ProfileKind kind);
 

@@ -1119,7 +1119,7 @@ void check_limits(KeyReader& keys, const Scenario& scenario, bool allow_large_ou
     if (irregularity.stabilising && *irregularity.stabilising != "none") profiles += 1;
     // The stations the contacts travel over (Simulation), on a grid of 8 intervals per λ_min.
     const double stations_length =
-        vehicle.length() + 20.0 + motion.station(std::max(crossing, duration)) - motion.start_station();
+        vehicle.length() + 2 * kIrregularityMargin + motion.station(std::max(crossing, duration)) - motion.start_station();
     const double stations = std::ceil(stations_length * 8 / irregularity.wavelength_min) + 1;
     const double terms = profiles * stations * irregularity.components;
     const double bytes = profiles * stations * 72;  // 6 coefficients per interval, 3 values per node

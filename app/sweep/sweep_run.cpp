@@ -95,11 +95,6 @@ void prepare_folder(const SweepDefinition& sweep, const SweepOptions& options) {
   }
 }
 
-std::string describe(const SolverError& e) {
-  return fmt::format("solver failure at t = {:.9g} s{}{}: {}", e.time, e.component.empty() ? "" : " in " + e.component,
-                     e.flag.empty() ? "" : " [" + e.flag + "]", e.what());
-}
-
 struct CaseOutcome {
   std::string status, message;
   double wall_s = 0.0;
@@ -130,7 +125,7 @@ CaseOutcome run_case(const SweepDefinition& sweep, const SweepCase& c, const fs:
     write_results(partial, result, summary, scenario.output);
     outcome.warnings = summary["warnings"];
   } catch (const SolverError& e) {
-    outcome = {kCaseSolverFailure, describe(e), 0.0};
+    outcome = {kCaseSolverFailure, e.report(), 0.0};
   }
   outcome.wall_s = seconds_since(start);
   record["status"] = outcome.status;
