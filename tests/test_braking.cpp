@@ -4,15 +4,14 @@
 
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <string>
 
 #include <fmt/format.h>
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include "app/run/simulation.hpp"
 #include "model/vehicle/monorail.hpp"
+#include "tests/support/scenario_text.hpp"
 
 namespace monovbi {
 namespace {
@@ -22,41 +21,16 @@ namespace {
 /// vehicle's speed keys, `extra` further TOML.
 std::filesystem::path write_scenario(const std::string& name, const std::string& motion, double duration,
                                      const std::string& extra = "") {
-  // A folder per process: ctest runs this file's tests in parallel, each rewriting its files.
-  const auto dir = std::filesystem::path(::testing::TempDir()) / fmt::format("braking-{}", ::getpid());
-  std::filesystem::create_directories(dir);
+  const auto dir = testing::process_dir("braking");
   // The speed table of the quasi-static cases: 2 m/s for 1 s, then braking at −0.2 m/s² to a
   // stop at t = 11 s.
-  std::ofstream(dir / "brake.csv") << "t_s,speed_m_per_s\n0,2\n1,2\n11,0\n";
-  const auto path = dir / (name + ".toml");
-  std::ofstream(path) << fmt::format(R"(name = "{}"
-[bridge]
-spans = [40.0]
-elements_per_span = 20
-[bridge.section]
-E = 3.45e10
-G = 1.4375e10
-A = 1.275
-I_vertical = 0.2391
-I_lateral = 0.0768
-J = 0.198
-density = 2500.0
-[bridge.damping]
-ratio = 0.02
-[vehicle]
-type = "monorail"
-cars = 1
-{}
-[solver]
-name = "newmark"
-[output]
-rate = 200.0
-duration = {}
-bridge_forces = true
-{}
-)",
-                                     name, motion, duration, extra);
-  return path;
+  testing::write_text(dir / "brake.csv", "t_s,speed_m_per_s\n0,2\n1,2\n11,0\n");
+  namespace toml = testing::toml_text;
+  return testing::write_text(
+      dir / (name + ".toml"),
+      toml::name(name) + toml::bridge("[40.0]", 20) + toml::kJiaoxinSection + "[bridge.damping]\nratio = 0.02\n" +
+          toml::kOneMonorailCar + motion + "\n" + toml::solver("newmark") +
+          fmt::format("[output]\nrate = 200.0\nduration = {}\nbridge_forces = true\n{}\n", duration, extra));
 }
 
 constexpr const char* kBrakingTable = R"([vehicle.motion]

@@ -15,6 +15,8 @@
 
 #include "app/scenario/scenario.hpp"
 #include "tests/support/cli.hpp"
+#include "tests/support/error_message.hpp"
+#include "tests/support/scenario_text.hpp"
 
 namespace monovbi {
 namespace {
@@ -23,26 +25,11 @@ namespace fs = std::filesystem;
 
 // A 25 m span and a one-car monorail train; [vehicle.motion] and what follows it are added
 // by each test.
-const std::string kMonorail = R"(
-name = "motion"
-[bridge]
-spans = [25.0]
-elements_per_span = 10
-[bridge.section]
-E = 3.45e10
-G = 1.4375e10
-A = 1.275
-I_vertical = 0.2391
-I_lateral = 0.0768
-J = 0.198
-density = 2500.0
-[solver]
-name = "newmark"
-dt = 1e-3
-[vehicle]
-type = "monorail"
-cars = 1
-)";
+const std::string kMonorail = [] {
+  namespace toml = testing::toml_text;
+  return "\n" + toml::name("motion") + toml::bridge("[25.0]", 10) + toml::kJiaoxinSection + toml::solver("newmark") +
+         "dt = 1e-3\n" + toml::kOneMonorailCar;
+}();
 
 // Long enough for every train here to stop or leave: no test fails for a missing duration
 // unless it leaves this out.
@@ -54,9 +41,7 @@ class MotionInput : public ::testing::Test {
  protected:
   void SetUp() override {
     const auto* test = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() / ("monovbi_motion_" + std::to_string(::getpid()) + "_" + test->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
+    dir_ = testing::fresh_dir("motion", test->name());
   }
   void TearDown() override { fs::remove_all(dir_); }
 
@@ -76,15 +61,10 @@ class MotionInput : public ::testing::Test {
 
   /// Expects the scenario file to be refused in one line naming its file and every fragment.
   void expect_file_refused(const fs::path& path, const std::vector<std::string>& fragments) {
-    try {
-      (void)load_scenario(path);
-      ADD_FAILURE() << "not refused: expected " << fragments.front();
-    } catch (const ScenarioError& e) {
-      const std::string message = e.what();
-      EXPECT_EQ(message.find('\n'), std::string::npos) << message;
-      EXPECT_NE(message.find(path.string()), std::string::npos) << message;
-      for (const auto& f : fragments) EXPECT_NE(message.find(f), std::string::npos) << message << "\n  lacks: " << f;
-    }
+    const std::string message = testing::error_message<ScenarioError>([&] { (void)load_scenario(path); });
+    ASSERT_FALSE(message.empty()) << "not refused: expected " << fragments.front();
+    EXPECT_NE(message.find(path.string()), std::string::npos) << message;
+    testing::expect_one_line_with(message, fragments);
   }
   /// The same for kMonorail with `motion` and kDuration.
   void expect_refused(const std::string& motion, const std::vector<std::string>& fragments) {
@@ -319,7 +299,7 @@ TEST_F(MotionInput, CliRefusesABadMotionAndWritesNothing) {
     const fs::path scenario = write(motion);
     const auto o = testing::run_cli("run " + scenario.string() + " --out " + out.string(), dir());
     EXPECT_EQ(o.exit_code, 2) << o.err;
-    EXPECT_EQ(std::count(o.err.begin(), o.err.end(), '\n'), 1) << o.err;
+    EXPECT_EQ(testing::line_count(o.err), 1) << o.err;
     EXPECT_NE(o.err.find(scenario.string()), std::string::npos) << o.err;
     EXPECT_NE(o.err.find(key), std::string::npos) << o.err;
     EXPECT_TRUE(o.out.empty()) << o.out;

@@ -19,37 +19,18 @@
 #include "app/scenario/scenario.hpp"
 #include "app/sweep/sweep.hpp"
 #include "model/track/irregularity.hpp"
+#include "tests/support/scenario_text.hpp"
 
 namespace monovbi {
 namespace {
 
 namespace fs = std::filesystem;
 
-const std::string kScenario = R"([bridge]
-spans = [25.0]
-elements_per_span = 8
-[bridge.section]
-E = 2.87e9
-G = 1.196e9
-A = 2.0
-I_vertical = 2.9
-I_lateral = 2.9
-J = 4.0
-mass_per_length = 2303.0
-[vehicle]
-type = "sprung_mass"
-speed_kmh = 100.0
-mass = 5750.0
-stiffness = 1.595e6
-[solver]
-name = "newmark"
-)";
+// The line numbers the messages give are this text's.
+const std::string kScenario = testing::toml_text::sprung_mass_on_a_span(8, "1.196e9");
 
 fs::path write(const std::string& name, const std::string& text) {
-  const fs::path dir = fs::temp_directory_path() / ("monovbi_limits_" + std::to_string(::getpid()));
-  fs::create_directories(dir);
-  std::ofstream(dir / name) << text;
-  return dir / name;
+  return testing::write_temp_file("limits", name, text);
 }
 
 /// The one-line message of the exception `read` throws (of type E), or a failure.

@@ -11,46 +11,25 @@
 #include <gtest/gtest.h>
 
 #include "app/scenario/scenario.hpp"
+#include "tests/support/error_message.hpp"
+#include "tests/support/scenario_text.hpp"
 
 namespace monovbi {
 namespace {
 
 namespace fs = std::filesystem;
 
-const std::string kValid = R"(
-name = "t"
-[bridge]
-spans = [25.0]
-elements_per_span = 10
-[bridge.section]
-E = 2.87e9
-G = 1.2e9
-A = 2.0
-I_vertical = 2.9
-I_lateral = 2.9
-J = 4.0
-mass_per_length = 2303.0
-[vehicle]
-type = "sprung_mass"
-speed_kmh = 100.0
-mass = 5750.0
-stiffness = 1.595e6
-[solver]
-name = "newmark"
-)";
+// Yang & Yau's car on one span of their girder, named "t"; a leading newline, so that each key
+// starts a line after a newline.
+const std::string kValid =
+    "\n" + testing::toml_text::name("t") + testing::toml_text::sprung_mass_on_a_span(10, "1.2e9");
 
 class ScenarioFile : public ::testing::Test {
  protected:
   fs::path write(const std::string& text) {
-    const fs::path path = fs::temp_directory_path() /
-                          ("monovbi_scenario_" + std::to_string(::getpid()) + "_" + std::to_string(counter_++) + ".toml");
-    std::ofstream(path) << text;
-    written_.push_back(path);
-    return path;
+    return testing::write_temp_file("scenario", std::to_string(counter_++) + ".toml", text);
   }
-  void TearDown() override {
-    for (const auto& p : written_) fs::remove(p);
-  }
+  void TearDown() override { fs::remove_all(testing::process_dir("scenario")); }
   /// kValid with `line` replaced: the first line starting with the same key.
   static std::string with(const std::string& key, const std::string& line) {
     const std::regex pattern("\n" + key + " = [^\n]*");
@@ -60,20 +39,14 @@ class ScenarioFile : public ::testing::Test {
   void expect_error(const std::string& text, const std::vector<std::string>& fragments,
                     const std::vector<Override>& overrides = {}) {
     const fs::path path = write(text);
-    try {
-      load_scenario(path, overrides);
-      FAIL() << "no error for " << fragments.front();
-    } catch (const ScenarioError& e) {
-      const std::string message = e.what();
-      EXPECT_EQ(message.find('\n'), std::string::npos) << message;
-      EXPECT_NE(message.find(path.string()), std::string::npos) << message;
-      for (const auto& f : fragments) EXPECT_NE(message.find(f), std::string::npos) << message << " lacks " << f;
-    }
+    const std::string message = testing::error_message<ScenarioError>([&] { load_scenario(path, overrides); });
+    ASSERT_FALSE(message.empty()) << "no error for " << fragments.front();
+    EXPECT_NE(message.find(path.string()), std::string::npos) << message;
+    testing::expect_one_line_with(message, fragments);
   }
 
  private:
   int counter_ = 0;
-  std::vector<fs::path> written_;
 };
 
 TEST_F(ScenarioFile, ValidFileReadsWithUnitsConverted) {
