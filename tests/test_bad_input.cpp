@@ -3,16 +3,14 @@
 // print exactly the table's one-line message on stderr, nothing on stdout, and write no
 // output folder.
 
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 #include <string>
 #include <vector>
 
 #include <gtest/gtest.h>
+
+#include "tests/support/cli.hpp"
 
 namespace {
 
@@ -57,13 +55,6 @@ std::vector<Row> corpus_table() {
   return rows;
 }
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 TEST(BadInput, CorpusIsLargeEnough) {
   const auto rows = corpus_table();
   int toml = 0, csv = 0;
@@ -83,20 +74,14 @@ TEST(BadInput, CorpusIsLargeEnough) {
 TEST(BadInput, EachFileGivesItsOneLineMessageAndWritesNothing) {
   const auto rows = corpus_table();
   ASSERT_FALSE(rows.empty());
-  const fs::path scratch = fs::temp_directory_path() / ("monovbi_bad_input_" + std::to_string(::getpid()));
-  fs::remove_all(scratch);
-  fs::create_directories(scratch);
+  const fs::path scratch = monovbi::testing::fresh_dir("bad_input", "runs");
   for (const Row& row : rows) {
     const fs::path out = scratch / "out";
-    const std::string command = "cd " + std::string(MONOVBI_SOURCE_DIR) + " && " + MONOVBI_BINARY + " " +
-                                row.command + " --out " + out.string() + " >" + (scratch / "stdout").string() +
-                                " 2>" + (scratch / "stderr").string();
-    const int status = std::system(command.c_str());
-    const int code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    const std::string err = slurp(scratch / "stderr");
-    EXPECT_EQ(code, row.exit_code) << row.command << "\n" << err;
-    EXPECT_EQ(err, "error: " + row.message + "\n") << row.command;
-    EXPECT_EQ(slurp(scratch / "stdout"), "") << row.command;
+    // From the source folder: the table's paths are relative to it.
+    const auto o = monovbi::testing::run_cli(row.command + " --out " + out.string(), scratch, MONOVBI_SOURCE_DIR);
+    EXPECT_EQ(o.exit_code, row.exit_code) << row.command << "\n" << o.err;
+    EXPECT_EQ(o.err, "error: " + row.message + "\n") << row.command;
+    EXPECT_EQ(o.out, "") << row.command;
     EXPECT_FALSE(fs::exists(out)) << row.command << " wrote " << out;
     fs::remove_all(out);
   }

@@ -2,8 +2,6 @@
 // on success, exit code 2 with a one-line error and nothing written on bad input, exit
 // code 3 naming time and flag on a solver failure.
 
-#include <sys/wait.h>
-
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
@@ -15,52 +13,35 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "tests/support/cli.hpp"
 #include "tests/support/tyre_extremes.hpp"
 
 namespace {
 
 namespace fs = std::filesystem;
 
-struct Outcome {
-  int exit_code;
-  std::string stdout_text, stderr_text;
-};
+using monovbi::testing::CliOutcome;
+using monovbi::testing::line_count;
 
-Outcome monovbi(const std::string& arguments) {
-  const fs::path dir = fs::temp_directory_path() / ("monovbi_cli_" + std::to_string(::getpid()));
-  fs::create_directories(dir);
-  const std::string command = std::string(MONOVBI_BINARY) + " " + arguments + " >" + (dir / "stdout").string() +
-                              " 2>" + (dir / "stderr").string();
-  const int status = std::system(command.c_str());
-  auto slurp = [](const fs::path& p) {
-    std::ifstream in(p);
-    std::stringstream s;
-    s << in.rdbuf();
-    return s.str();
-  };
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(dir / "stdout"), slurp(dir / "stderr")};
-}
+CliOutcome monovbi(const std::string& arguments) { return monovbi::testing::run_cli(arguments); }
 
 const std::string kScenario = std::string(MONOVBI_SOURCE_DIR) + "/scenarios/yang-yau.toml";
 
-fs::path fresh_dir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("monovbi_out_" + std::to_string(::getpid()) + "_" + name);
-  fs::remove_all(dir);
-  return dir;
-}
+/// A folder for a run's output, not there yet.
+fs::path output_dir(const std::string& name) { return monovbi::testing::absent_path("cli_out", name); }
 
 TEST(Cli, HelpOnEverySubcommand) {
   for (const char* sub : {"", "run ", "modes "}) {
-    const Outcome o = monovbi(std::string(sub) + "--help");
+    const CliOutcome o = monovbi(std::string(sub) + "--help");
     EXPECT_EQ(o.exit_code, 0) << sub;
-    EXPECT_NE(o.stdout_text.find("Usage"), std::string::npos) << sub;
+    EXPECT_NE(o.out.find("Usage"), std::string::npos) << sub;
   }
 }
 
 TEST(Cli, RunWritesTheOutputContract) {
-  const fs::path out = fresh_dir("run");
-  const Outcome o = monovbi("run " + kScenario + " --solver newmark --set solver.dt=5e-4 --out " + out.string());
-  ASSERT_EQ(o.exit_code, 0) << o.stderr_text;
+  const fs::path out = output_dir("run");
+  const CliOutcome o = monovbi("run " + kScenario + " --solver newmark --set solver.dt=5e-4 --out " + out.string());
+  ASSERT_EQ(o.exit_code, 0) << o.err;
   std::ifstream history(out / "history.csv");
   std::string header;
   std::getline(history, header);
@@ -71,29 +52,29 @@ TEST(Cli, RunWritesTheOutputContract) {
   EXPECT_TRUE(summary["vehicles"]["car1"].contains("az_max"));
   EXPECT_EQ(summary["solver"]["name"], "newmark");
   EXPECT_GT(summary["solver"]["steps"].get<long>(), 0);
-  EXPECT_NE(o.stdout_text.find("span1.mid"), std::string::npos);
+  EXPECT_NE(o.out.find("span1.mid"), std::string::npos);
   fs::remove_all(out);
 }
 
 TEST(Cli, BadInputExitsWithTwoAndWritesNothing) {
-  const fs::path out = fresh_dir("bad");
+  const fs::path out = output_dir("bad");
   for (const std::string& defect : {std::string("--set vehicle.mass=-1"), std::string("--set vehicle.colour=red"),
                                     std::string("--solver rk4"), std::string("--set bridge.spans=[0.0]")}) {
-    const Outcome o = monovbi("run " + kScenario + " " + defect + " --out " + out.string());
+    const CliOutcome o = monovbi("run " + kScenario + " " + defect + " --out " + out.string());
     EXPECT_EQ(o.exit_code, 2) << defect;
-    EXPECT_EQ(std::count(o.stderr_text.begin(), o.stderr_text.end(), '\n'), 1) << o.stderr_text;
-    EXPECT_NE(o.stderr_text.find(kScenario), std::string::npos) << o.stderr_text;
+    EXPECT_EQ(line_count(o.err), 1) << o.err;
+    EXPECT_NE(o.err.find(kScenario), std::string::npos) << o.err;
     EXPECT_FALSE(fs::exists(out)) << defect;
   }
-  const Outcome missing = monovbi("run /nonexistent/scenario.toml --out " + out.string());
+  const CliOutcome missing = monovbi("run /nonexistent/scenario.toml --out " + out.string());
   EXPECT_EQ(missing.exit_code, 2);
-  EXPECT_NE(missing.stderr_text.find("/nonexistent/scenario.toml"), std::string::npos);
+  EXPECT_NE(missing.err.find("/nonexistent/scenario.toml"), std::string::npos);
   EXPECT_EQ(monovbi("run").exit_code, 2);  // a missing argument is bad input too
 }
 
 // The reduced bridge's keys: one line naming the key, exit 2, nothing written.
 TEST(Cli, BadReductionInputIsRefused) {
-  const fs::path out = fresh_dir("bad-reduction");
+  const fs::path out = output_dir("bad-reduction");
   const std::vector<std::pair<std::string, std::string>> cases{
       {"--set bridge.reduction=spectral", "bridge.reduction"},
       {"--set bridge.reduction=modal --set bridge.modes_up_to=0", "bridge.modes_up_to"},
@@ -110,53 +91,53 @@ TEST(Cli, BadReductionInputIsRefused) {
       {"--set bridge.spans_beyond_reach=1.5", "bridge.spans_beyond_reach"},
       {"--set output.bridge_forces=1", "output.bridge_forces"}};
   for (const auto& [defect, key] : cases) {
-    const Outcome o = monovbi("run " + kScenario + " " + defect + " --out " + out.string());
+    const CliOutcome o = monovbi("run " + kScenario + " " + defect + " --out " + out.string());
     EXPECT_EQ(o.exit_code, 2) << defect;
-    EXPECT_EQ(std::count(o.stderr_text.begin(), o.stderr_text.end(), '\n'), 1) << o.stderr_text;
-    EXPECT_NE(o.stderr_text.find(key), std::string::npos) << o.stderr_text;
+    EXPECT_EQ(line_count(o.err), 1) << o.err;
+    EXPECT_NE(o.err.find(key), std::string::npos) << o.err;
     EXPECT_FALSE(fs::exists(out)) << defect;
   }
 }
 
 TEST(Cli, SolverFailureExitsWithThreeNamingTimeAndFlag) {
-  const fs::path out = fresh_dir("fail");
-  const Outcome o = monovbi("run " + kScenario + " --solver ida --set solver.max_steps=3 --out " + out.string());
-  EXPECT_EQ(o.exit_code, 3) << o.stderr_text;
-  EXPECT_NE(o.stderr_text.find("t = "), std::string::npos) << o.stderr_text;
-  EXPECT_NE(o.stderr_text.find("IDA_"), std::string::npos) << o.stderr_text;
+  const fs::path out = output_dir("fail");
+  const CliOutcome o = monovbi("run " + kScenario + " --solver ida --set solver.max_steps=3 --out " + out.string());
+  EXPECT_EQ(o.exit_code, 3) << o.err;
+  EXPECT_NE(o.err.find("t = "), std::string::npos) << o.err;
+  EXPECT_NE(o.err.find("IDA_"), std::string::npos) << o.err;
   EXPECT_FALSE(fs::exists(out / "summary.json"));
 }
 
 // The curved viaduct on piers: observation points add their columns after the mid-spans,
 // and `modes` classifies pier modes.
 TEST(Cli, JiaoxinViaductWritesObservationPointsAndPierModes) {
-  const fs::path out = fresh_dir("jiaoxin");
+  const fs::path out = output_dir("jiaoxin");
   const std::string scenario = std::string(MONOVBI_SOURCE_DIR) + "/scenarios/jiaoxin.toml";
-  const Outcome o = monovbi("run " + scenario + " --set output.duration=0.05 --out " + out.string());
-  ASSERT_EQ(o.exit_code, 0) << o.stderr_text;
+  const CliOutcome o = monovbi("run " + scenario + " --set output.duration=0.05 --out " + out.string());
+  ASSERT_EQ(o.exit_code, 0) << o.err;
   std::ifstream history(out / "history.csv");
   std::string header;
   std::getline(history, header);
   EXPECT_NE(header.find("span3.mid.ay,quarter2.uz,quarter2.uy,quarter2.az,quarter2.ay"), std::string::npos) << header;
-  const Outcome modes = monovbi("modes " + scenario + " --count 12 --out " + out.string());
-  ASSERT_EQ(modes.exit_code, 0) << modes.stderr_text;
-  EXPECT_NE(modes.stdout_text.find("pier"), std::string::npos);
+  const CliOutcome modes = monovbi("modes " + scenario + " --count 12 --out " + out.string());
+  ASSERT_EQ(modes.exit_code, 0) << modes.err;
+  EXPECT_NE(modes.out.find("pier"), std::string::npos);
   fs::remove_all(out);
 }
 
 // The lowest radial tyre force on stdout is the lowest of tyres.csv's radial columns, not a
 // braking or cornering force (signed, and lower on a braking car on the R = 150 m curve).
 TEST(Cli, LowestTyreForceIsARadialOne) {
-  const fs::path out = fresh_dir("braking-tyres");
-  const Outcome o = monovbi("run " + std::string(MONOVBI_SOURCE_DIR) + "/scenarios/jiaoxin-braking.toml"
+  const fs::path out = output_dir("braking-tyres");
+  const CliOutcome o = monovbi("run " + std::string(MONOVBI_SOURCE_DIR) + "/scenarios/jiaoxin-braking.toml"
                             " --set vehicle.cars=1 --set vehicle.motion.start_station=-12.0 --set output.duration=0.05"
                             " --set irregularity.vertical=none --set irregularity.lateral=none --out " + out.string());
-  ASSERT_EQ(o.exit_code, 0) << o.stderr_text;
+  ASSERT_EQ(o.exit_code, 0) << o.err;
   const auto extremes = monovbi::testing::tyre_extremes(out / "tyres.csv");
   ASSERT_LT(extremes.at("longitudinal").min, 0.0);
   const std::string expected = fmt::format("lowest radial tyre force {:.1f} kN ({})", extremes.at("radial").min / 1e3,
                                            extremes.at("radial").lowest);
-  EXPECT_NE(o.stdout_text.find(expected), std::string::npos) << expected << "\n" << o.stdout_text;
+  EXPECT_NE(o.out.find(expected), std::string::npos) << expected << "\n" << o.out;
   fs::remove_all(out);
 }
 
@@ -174,10 +155,10 @@ const std::string kShortViaductRun = "run " + std::string(MONOVBI_SOURCE_DIR) + 
 
 // Each column title of the vehicle table stands apart, right-aligned over its values.
 TEST(Cli, VehicleTableHeadersStandApart) {
-  const fs::path out = fresh_dir("vehicle-table");
-  const Outcome o = monovbi(kShortViaductRun + " --out " + out.string());
-  ASSERT_EQ(o.exit_code, 0) << o.stderr_text;
-  const std::string header = line_starting(o.stdout_text, "vehicle "), car = line_starting(o.stdout_text, "car1 ");
+  const fs::path out = output_dir("vehicle-table");
+  const CliOutcome o = monovbi(kShortViaductRun + " --out " + out.string());
+  ASSERT_EQ(o.exit_code, 0) << o.err;
+  const std::string header = line_starting(o.out, "vehicle "), car = line_starting(o.out, "car1 ");
   for (const char* title : {" az_max (m/s2)", " ay_max (m/s2)", " uz_max (mm)", " uy_max (mm)", " roll_max (mrad)"})
     EXPECT_NE(header.find(title), std::string::npos) << title << " in\n" << header;
   EXPECT_EQ(header.size(), car.size()) << header << "\n" << car;  // the last column's right edge
@@ -186,14 +167,14 @@ TEST(Cli, VehicleTableHeadersStandApart) {
 
 // --amplification prints its factors on stdout, as summary.json holds them.
 TEST(Cli, AmplificationPrintsItsTable) {
-  const fs::path out = fresh_dir("amplification");
-  const Outcome o = monovbi(kShortViaductRun + " --amplification --out " + out.string());
-  ASSERT_EQ(o.exit_code, 0) << o.stderr_text;
+  const fs::path out = output_dir("amplification");
+  const CliOutcome o = monovbi(kShortViaductRun + " --amplification --out " + out.string());
+  ASSERT_EQ(o.exit_code, 0) << o.err;
   const auto summary = nlohmann::json::parse(std::ifstream(out / "summary.json"));
   ASSERT_TRUE(summary.contains("dynamic_amplification"));
-  EXPECT_NE(o.stdout_text.find("dynamic amplification"), std::string::npos) << o.stdout_text;
+  EXPECT_NE(o.out.find("dynamic amplification"), std::string::npos) << o.out;
   for (const auto& [effect, values] : summary["dynamic_amplification"].items()) {
-    const std::string line = line_starting(o.stdout_text, effect + " ");
+    const std::string line = line_starting(o.out, effect + " ");
     EXPECT_NE(line.find(fmt::format(" {:.6g} ", values["run"].get<double>())), std::string::npos) << effect << ": " << line;
     const std::string factor = values["factor"].is_null() ? "-" : fmt::format("{:.5g}", values["factor"].get<double>());
     EXPECT_TRUE(line.ends_with(" " + factor)) << effect << ": " << line;
@@ -202,10 +183,10 @@ TEST(Cli, AmplificationPrintsItsTable) {
 }
 
 TEST(Cli, ModesPrintsClassifiedFrequencies) {
-  const fs::path out = fresh_dir("modes");
-  const Outcome o = monovbi("modes " + kScenario + " --count 6 --out " + out.string());
-  ASSERT_EQ(o.exit_code, 0) << o.stderr_text;
-  EXPECT_NE(o.stdout_text.find("vertical"), std::string::npos);
+  const fs::path out = output_dir("modes");
+  const CliOutcome o = monovbi("modes " + kScenario + " --count 6 --out " + out.string());
+  ASSERT_EQ(o.exit_code, 0) << o.err;
+  EXPECT_NE(o.out.find("vertical"), std::string::npos);
   EXPECT_TRUE(fs::exists(out / "modes.csv"));
   EXPECT_TRUE(fs::exists(out / "mode_shapes.csv"));
   fs::remove_all(out);
@@ -214,12 +195,12 @@ TEST(Cli, ModesPrintsClassifiedFrequencies) {
 // More modes than the documented limit of 1000 is bad input: exit 2, one line naming the
 // limit, nothing written (Yang & Yau's beam at 400 elements has 2 400 unknowns).
 TEST(Cli, ModesBeyondTheLimitAreRefused) {
-  const fs::path out = fresh_dir("modes-limit");
+  const fs::path out = output_dir("modes-limit");
   fs::remove_all(out);
-  const Outcome o = monovbi("modes " + kScenario + " --count 1001 --set bridge.elements_per_span=400 --out " + out.string());
-  EXPECT_EQ(o.exit_code, 2) << o.stderr_text;
-  EXPECT_NE(o.stderr_text.find("1001 modes asked for, more than the limit of 1000"), std::string::npos) << o.stderr_text;
-  EXPECT_EQ(std::count(o.stderr_text.begin(), o.stderr_text.end(), '\n'), 1) << o.stderr_text;
+  const CliOutcome o = monovbi("modes " + kScenario + " --count 1001 --set bridge.elements_per_span=400 --out " + out.string());
+  EXPECT_EQ(o.exit_code, 2) << o.err;
+  EXPECT_NE(o.err.find("1001 modes asked for, more than the limit of 1000"), std::string::npos) << o.err;
+  EXPECT_EQ(line_count(o.err), 1) << o.err;
   EXPECT_FALSE(fs::exists(out / "modes.csv"));
 }
 

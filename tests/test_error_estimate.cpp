@@ -4,8 +4,6 @@
 
 #include <fmt/format.h>
 #include <gtest/gtest.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
@@ -191,18 +189,13 @@ TEST(ErrorEstimate, ReductionShareIsTheDifferenceFromTheFiniteElementBridge) {
 
 using Outcome = testing::CliOutcome;
 
-Outcome monovbi(const std::string& arguments) {
-  const auto dir = std::filesystem::temp_directory_path() / fmt::format("monovbi_estimate_{}", ::getpid());
-  std::filesystem::create_directories(dir);
-  return testing::run_cli(arguments, dir);
-}
+Outcome monovbi(const std::string& arguments) { return testing::run_cli(arguments, testing::process_dir("estimate")); }
 
 // The command line and the scenario key: summary.json gets error_estimate, stdout its table;
 // the staggered scheme also its coupling tolerance's effect; bad values are bad input.
 TEST(ErrorEstimateCommand, SummaryTableAndBadValues) {
   const std::string scenario = testing::scenario_path("yang-yau.toml");
-  const auto out = std::filesystem::temp_directory_path() / fmt::format("monovbi_estimate_out_{}", ::getpid());
-  std::filesystem::remove_all(out);
+  const auto out = testing::absent_path("estimate", "out");
   const Outcome run = monovbi(fmt::format("run {} --error-estimate=3 --out {}", scenario, out.string()));
   ASSERT_EQ(run.exit_code, 0) << run.err;
   EXPECT_NE(run.out.find("error estimate (Richardson extrapolation in the step, runs at 0.0005 s, 0.00025 s, "
@@ -230,7 +223,7 @@ TEST(ErrorEstimateCommand, SummaryTableAndBadValues) {
   const Outcome word = monovbi(fmt::format("run {} --set solver.error_estimate=yes --out {}", scenario, out.string()));
   EXPECT_EQ(word.exit_code, 2);
   EXPECT_NE(word.err.find("solver.error_estimate"), std::string::npos) << word.err;
-  EXPECT_EQ(std::count(word.err.begin(), word.err.end(), '\n'), 1) << word.err;
+  EXPECT_EQ(testing::line_count(word.err), 1) << word.err;
   EXPECT_FALSE(std::filesystem::exists(out));
 }
 

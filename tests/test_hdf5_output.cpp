@@ -31,12 +31,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-fs::path scratch(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("monovbi_hdf5_output_" + std::to_string(::getpid()) + "_" + name);
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
+fs::path scratch(const std::string& name) { return testing::fresh_dir("hdf5_output", name); }
 
 std::vector<std::string> split(const std::string& line) {
   std::vector<std::string> fields;

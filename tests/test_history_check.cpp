@@ -15,6 +15,7 @@
 
 #include "app/validate/history_check.hpp"
 #include "tests/support/cli.hpp"
+#include "tests/support/error_message.hpp"
 #include "tests/support/run_scenario.hpp"
 
 namespace monovbi {
@@ -22,47 +23,32 @@ namespace {
 
 namespace fs = std::filesystem;
 
-fs::path temp_dir() {
-  const fs::path dir = fs::temp_directory_path() / fmt::format("monovbi_history_check_{}", ::getpid());
-  fs::create_directories(dir);
-  return dir;
-}
-
-fs::path write_file(const std::string& name, const std::string& text) {
-  const fs::path path = temp_dir() / name;
-  std::ofstream(path) << text;
-  return path;
-}
+const testing::ProcessFolder kFolder{"history_check"};
 
 using Outcome = testing::CliOutcome;
 
-Outcome monovbi(const std::string& arguments) { return testing::run_cli(arguments, temp_dir()); }
+Outcome monovbi(const std::string& arguments) { return testing::run_cli(arguments, kFolder.path()); }
 
 std::string reading_error(const std::string& name, const std::string& text) {
-  try {
-    (void)read_foreign_history(write_file(name, text));
-  } catch (const ScenarioError& e) {
-    return e.what();
-  }
-  return "";
+  return testing::error_message<ScenarioError>([&] { (void)read_foreign_history(kFolder.write(name, text)); });
 }
 
 const std::string kGood = "t,span1.mid.uz\n0,0\n0.001,1e-6\n0.002,2e-6\n0.003,3e-6\n";
 
 TEST(ForeignHistory, ReadsColumnsRenamedAndTheRateFromT) {
   const ForeignHistory h = read_foreign_history(
-      write_file("renamed.csv", "# from another code\n# column w_mid = span1.mid.uz\n# column time = t\n"
+      kFolder.write("renamed.csv", "# from another code\n# column w_mid = span1.mid.uz\n# column time = t\n"
                                 "time,w_mid\n0.5,0\n0.502,1e-6\n0.504,2e-6\n"));
   ASSERT_EQ(h.channels, std::vector<std::string>{"span1.mid.uz"});
   EXPECT_NEAR(h.sample_rate_hz, 500.0, 1e-9);
   EXPECT_DOUBLE_EQ(h.t0, 0.5);
   EXPECT_DOUBLE_EQ(h.values[0][2], 2e-6);
   const ForeignHistory no_t =
-      read_foreign_history(write_file("rate.csv", "# sampling_rate_hz = 200\n# t0_s = 0.1\ncar1.az\n0\n1\n"));
+      read_foreign_history(kFolder.write("rate.csv", "# sampling_rate_hz = 200\n# t0_s = 0.1\ncar1.az\n0\n1\n"));
   EXPECT_DOUBLE_EQ(no_t.sample_rate_hz, 200.0);
   EXPECT_DOUBLE_EQ(no_t.t0, 0.1);
   // Times printed with six significant digits stay on the grid.
-  EXPECT_NO_THROW(read_foreign_history(write_file("rounded.csv", "t,car1.az\n0,0\n0.000333333,1\n0.000666667,2\n")));
+  EXPECT_NO_THROW(read_foreign_history(kFolder.write("rounded.csv", "t,car1.az\n0,0\n0.000333333,1\n0.000666667,2\n")));
 }
 
 // Acceptance: decreasing times, a missing column, a sampling rate not in the file, a
@@ -92,7 +78,7 @@ TEST(ForeignHistory, BadInputNamesFileAndLine) {
 }
 
 TEST(ForeignHistory, BadInputExitsTwoAndWritesNothing) {
-  const fs::path out = temp_dir() / "bad_out";
+  const fs::path out = kFolder.path() / "bad_out";
   for (const auto& [name, text] : std::vector<std::pair<std::string, std::string>>{
            {"cli_decreasing.csv", "t,span1.mid.uz\n0,0\n0.002,1\n0.001,2\n"},
            {"cli_missing.csv", "t,span1.mid.uz,car1.az\n0,0,0\n0.001,1\n"},
@@ -100,11 +86,11 @@ TEST(ForeignHistory, BadInputExitsTwoAndWritesNothing) {
            {"cli_text.csv", "t,span1.mid.uz\n0,0\n0.001,x1\n"}}) {
     fs::remove_all(out);
     const Outcome o = monovbi(fmt::format("validate --history {} --scenario {} --no-plot --out {}",
-                                          write_file(name, text).string(), testing::scenario_path("yang-yau.toml"),
+                                          kFolder.write(name, text).string(), testing::scenario_path("yang-yau.toml"),
                                           out.string()));
     EXPECT_EQ(o.exit_code, 2) << name << ": " << o.err;
     EXPECT_NE(o.err.find(name + ":"), std::string::npos) << o.err;
-    EXPECT_EQ(std::count(o.err.begin(), o.err.end(), '\n'), 1) << o.err;
+    EXPECT_EQ(testing::line_count(o.err), 1) << o.err;
     EXPECT_FALSE(fs::exists(out)) << name;
   }
 }
@@ -131,7 +117,7 @@ fs::path write_their_history(const std::string& name, int stride, double shift_s
     const auto& row = r.history.rows[i];
     text += fmt::format("{:.17g},{:.17g},{:.17g}\n", row[0] + shift_s, gain * row[uz], gain * row[az]);
   }
-  return write_file(name, text);
+  return kFolder.write(name, text);
 }
 
 /// validation.csv's value of `quantity` in column `field` (simulated or relative_error).
@@ -154,7 +140,7 @@ constexpr int kSimulatedField = 5, kRelativeErrorField = 7;
 // Acceptance: a history shifted by a known Δt (6 ms, sampled at 500 Hz against our 1 kHz)
 // reports the shift to one sample.
 TEST(HistoryCheck, ReportsAKnownShiftToOneSample) {
-  const fs::path out = temp_dir() / "shift_out";
+  const fs::path out = kFolder.path() / "shift_out";
   const Outcome o = monovbi(fmt::format("validate --history {} --scenario {} --reference-rtol 1e-6 --no-plot --out {}",
                                         write_their_history("shifted.csv", 2, 0.006, 1.0).string(),
                                         testing::scenario_path("yang-yau.toml"), out.string()));
@@ -166,7 +152,7 @@ TEST(HistoryCheck, ReportsAKnownShiftToOneSample) {
 
 // Acceptance: a known 2 % gain error reports 2 % on the peak and on the normalised RMS.
 TEST(HistoryCheck, ReportsAKnownGainError) {
-  const fs::path out = temp_dir() / "gain_out";
+  const fs::path out = kFolder.path() / "gain_out";
   const fs::path history = write_their_history("gain.csv", 1, 0.0, 1.02);
   const std::string common = fmt::format("validate --history {} --scenario {} --reference-rtol 1e-6 --no-plot --out {}",
                                          history.string(), testing::scenario_path("yang-yau.toml"), out.string());

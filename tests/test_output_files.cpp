@@ -105,19 +105,8 @@ TEST(ColumnUnits, ABrakingTrainsColumnsHaveThem) {
   EXPECT_EQ(units.at("tyres.csv").at("car1.bogie1.running.front_left.longitudinal"), "N");
 }
 
-std::string slurp(const fs::path& path) {
-  std::stringstream s;
-  s << std::ifstream(path).rdbuf();
-  return s.str();
-}
-
 /// A fresh folder for one test's runs in this process.
-fs::path scratch(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("monovbi_output_files_" + std::to_string(::getpid()) + "_" + name);
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
+fs::path scratch(const std::string& name) { return testing::fresh_dir("output_files", name); }
 
 // One car on the straight, level viaduct, smooth: many readings are exactly zero (the lateral
 // ones, the longitudinal reactions of a level bridge).
@@ -143,7 +132,7 @@ TEST(CsvFiles, ZerosAreWrittenWithoutASign) {
   const auto o = testing::run_cli(kStraightRun + " --out " + (dir / "out").string(), dir);
   ASSERT_EQ(o.exit_code, 0) << o.err;
   for (const char* file : {"history.csv", "tyres.csv"}) {
-    const std::string csv = slurp(dir / "out" / file);
+    const std::string csv = testing::read_text(dir / "out" / file);
     ASSERT_FALSE(csv.empty()) << file;
     EXPECT_FALSE(has_negative_zero(csv)) << file;
   }
@@ -158,12 +147,12 @@ TEST(CsvFiles, TyresCanBeLeftOut) {
   const auto with = testing::run_cli(kStraightRun + " --out " + out.string(), dir);
   ASSERT_EQ(with.exit_code, 0) << with.err;
   ASSERT_TRUE(fs::exists(out / "tyres.csv"));
-  const std::string history = slurp(out / "history.csv");
+  const std::string history = testing::read_text(out / "history.csv");
   ASSERT_FALSE(history.empty());
   const auto without = testing::run_cli(kStraightRun + " --set output.tyres=false --out " + out.string(), dir);
   ASSERT_EQ(without.exit_code, 0) << without.err;
   EXPECT_FALSE(fs::exists(out / "tyres.csv"));
-  EXPECT_EQ(slurp(out / "history.csv"), history);
+  EXPECT_EQ(testing::read_text(out / "history.csv"), history);
   const auto summary = nlohmann::json::parse(std::ifstream(out / "summary.json"));
   EXPECT_TRUE(summary.contains("tyres"));
   EXPECT_TRUE(summary["column_units"].contains("history.csv"));

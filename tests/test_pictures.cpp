@@ -20,11 +20,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string slurp(const fs::path& file) {
-  std::stringstream s;
-  s << std::ifstream(file, std::ios::binary).rdbuf();
-  return s.str();
-}
+using monovbi::testing::read_text;
 
 /// One element of a small XML reader: enough for the VTK files this project writes.
 struct Element {
@@ -122,9 +118,7 @@ double history_value(const fs::path& file, const std::string& column, double t) 
 }
 
 TEST(Pictures, QuickLookAndVtkSeriesOfTheMainJob) {
-  const fs::path dir = fs::temp_directory_path() / ("monovbi_pictures_" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
+  const fs::path dir = monovbi::testing::fresh_dir("pictures", "main");
   const fs::path out = dir / "out", vtk = dir / "vtk";
   const auto o = monovbi::testing::run_cli(std::string("run ") + MONOVBI_SOURCE_DIR +
                                                "/scenarios/jiaoxin.toml --set output.duration=0.5 --set output.recovery=mode-displacement --plot --vtk " +
@@ -133,11 +127,11 @@ TEST(Pictures, QuickLookAndVtkSeriesOfTheMainJob) {
   ASSERT_EQ(o.exit_code, 0) << o.err;
   EXPECT_EQ(o.err, "") << "stderr is a file here: no progress line";
 
-  const std::string png = slurp(out / "quicklook.png");
+  const std::string png = read_text(out / "quicklook.png");
   ASSERT_GE(png.size(), 8u);
   EXPECT_EQ(png.substr(0, 8), std::string("\x89PNG\r\n\x1a\n", 8));
 
-  const Element pvd = parse_xml(slurp(vtk / "series.pvd"));
+  const Element pvd = parse_xml(read_text(vtk / "series.pvd"));
   EXPECT_EQ(pvd.name, "VTKFile");
   EXPECT_EQ(pvd.attributes.at("type"), "Collection");
   const Element* collection = pvd.child("Collection");
@@ -151,7 +145,7 @@ TEST(Pictures, QuickLookAndVtkSeriesOfTheMainJob) {
     const double t = std::stod(entry.attributes.at("timestep"));
     EXPECT_NEAR(t, 0.1 * static_cast<double>(k), 1e-12);
 
-    const Element vtu = parse_xml(slurp(file));
+    const Element vtu = parse_xml(read_text(file));
     ASSERT_EQ(vtu.attributes.at("type"), "UnstructuredGrid") << file;
     const Element* piece = vtu.child("UnstructuredGrid") ? vtu.child("UnstructuredGrid")->child("Piece") : nullptr;
     ASSERT_NE(piece, nullptr) << file;
@@ -182,8 +176,7 @@ TEST(Pictures, QuickLookAndVtkSeriesOfTheMainJob) {
 }
 
 TEST(Pictures, VtkOptionsNeedVtkAndSensibleValues) {
-  const fs::path dir = fs::temp_directory_path() / ("monovbi_pictures_bad_" + std::to_string(::getpid()));
-  fs::create_directories(dir);
+  const fs::path dir = monovbi::testing::process_dir("pictures_bad");
   const std::string run = std::string("run ") + MONOVBI_SOURCE_DIR + "/scenarios/yang-yau.toml --out " +
                           (dir / "out").string() + " ";
   for (const std::string& defect : {std::string("--vtk-every 5"), "--vtk " + (dir / "v").string() + " --vtk-every 0",

@@ -2,9 +2,6 @@
 // (docs/output.md, "Provenance"), `monovbi --version`, and the default output folders,
 // one per command, so that no command overwrites another's files.
 
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -15,39 +12,22 @@
 
 #include "app/output/provenance.hpp"
 #include "app/validate/validate.hpp"
+#include "tests/support/cli.hpp"
 
 namespace {
 
 namespace fs = std::filesystem;
 using namespace monovbi;
+namespace support = monovbi::testing;
+using support::read_text;
 
 const std::string kScenario = std::string(MONOVBI_SOURCE_DIR) + "/scenarios/yang-yau.toml";
 
-fs::path fresh_dir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("monovbi_provenance_" + std::to_string(::getpid()) + "_" + name);
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
-
-std::string slurp(const fs::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-struct Outcome {
-  int exit_code;
-  std::string stdout_text, stderr_text;
-};
+fs::path fresh_dir(const std::string& name) { return support::fresh_dir("provenance", name); }
 
 /// The command run from the folder `cwd`, as a user runs it from a project folder.
-Outcome monovbi_in(const fs::path& cwd, const std::string& arguments) {
-  const std::string command = "cd '" + cwd.string() + "' && " + std::string(MONOVBI_BINARY) + " " + arguments +
-                              " >stdout.txt 2>stderr.txt";
-  const int status = std::system(command.c_str());
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(cwd / "stdout.txt"), slurp(cwd / "stderr.txt")};
+support::CliOutcome monovbi_in(const fs::path& cwd, const std::string& arguments) {
+  return support::run_cli(arguments, cwd, cwd);
 }
 
 // Coarse steps and output: these tests check the records, not the physics.
@@ -62,16 +42,16 @@ TEST(Provenance, FnvOfKnownStrings) {
 
 TEST(Provenance, RunRecordsOverridesScenarioHashAndSettings) {
   const fs::path dir = fresh_dir("run");
-  const Outcome o = monovbi_in(dir, "run " + kScenario + " --solver newmark-staggered " + kQuick +
+  const support::CliOutcome o = monovbi_in(dir, "run " + kScenario + " --solver newmark-staggered " + kQuick +
                                         " --set solver.coupling_tolerance=1e-5 --quiet --out results");
-  ASSERT_EQ(o.exit_code, 0) << o.stderr_text;
-  const auto summary = nlohmann::json::parse(slurp(dir / "results" / "summary.json"));
+  ASSERT_EQ(o.exit_code, 0) << o.err;
+  const auto summary = nlohmann::json::parse(read_text(dir / "results" / "summary.json"));
   ASSERT_TRUE(summary.contains("provenance")) << summary.dump(1);
   const auto& p = summary["provenance"];
   EXPECT_EQ(p["version"], std::string(program_version()));
   EXPECT_EQ(p["commit"], std::string(source_commit()));
   EXPECT_EQ(p["scenario_file"], kScenario);
-  EXPECT_EQ(p["scenario_fnv1a64"], fnv1a64_hex(slurp(kScenario)));
+  EXPECT_EQ(p["scenario_fnv1a64"], fnv1a64_hex(read_text(kScenario)));
   EXPECT_EQ(p["overrides"], nlohmann::json({"solver.dt=1e-3", "output.rate=250.0", "solver.coupling_tolerance=1e-5",
                                             "solver.name=\"newmark-staggered\""}));
   EXPECT_EQ(p["solver"]["name"], "newmark-staggered");
@@ -85,10 +65,10 @@ TEST(Provenance, RunRecordsOverridesScenarioHashAndSettings) {
 
 TEST(Provenance, AdaptiveSolverAndReducedBridgeRecordTheirSettings) {
   const fs::path dir = fresh_dir("ida");
-  const Outcome o = monovbi_in(dir, "run " + kScenario + " --solver ida --set solver.rtol=1e-3 --set output.rate=250.0"
+  const support::CliOutcome o = monovbi_in(dir, "run " + kScenario + " --solver ida --set solver.rtol=1e-3 --set output.rate=250.0"
                                     " --set bridge.reduction=modal --quiet --out results");
-  ASSERT_EQ(o.exit_code, 0) << o.stderr_text;
-  const auto p = nlohmann::json::parse(slurp(dir / "results" / "summary.json"))["provenance"];
+  ASSERT_EQ(o.exit_code, 0) << o.err;
+  const auto p = nlohmann::json::parse(read_text(dir / "results" / "summary.json"))["provenance"];
   EXPECT_DOUBLE_EQ(p["solver"]["rtol"].get<double>(), 1e-3);
   EXPECT_DOUBLE_EQ(p["solver"]["atol_m"].get<double>(), 1e-9);  // follows rtol (docs/scenario.md)
   EXPECT_FALSE(p["solver"].contains("dt_s"));
@@ -100,24 +80,24 @@ TEST(Provenance, AdaptiveSolverAndReducedBridgeRecordTheirSettings) {
 
 TEST(Provenance, VersionFlagPrintsVersionAndCommit) {
   const fs::path dir = fresh_dir("version");
-  const Outcome o = monovbi_in(dir, "--version");
-  EXPECT_EQ(o.exit_code, 0) << o.stderr_text;
-  EXPECT_EQ(o.stdout_text, version_line() + "\n");
-  EXPECT_EQ(o.stdout_text.rfind("monovbi " + std::string(program_version()) + " (commit ", 0), 0u) << o.stdout_text;
+  const support::CliOutcome o = monovbi_in(dir, "--version");
+  EXPECT_EQ(o.exit_code, 0) << o.err;
+  EXPECT_EQ(o.out, version_line() + "\n");
+  EXPECT_EQ(o.out.rfind("monovbi " + std::string(program_version()) + " (commit ", 0), 0u) << o.out;
   fs::remove_all(dir);
 }
 
 TEST(DefaultOutputFolders, RunModesAndIrregularityEachWriteTheirOwn) {
   const fs::path dir = fresh_dir("defaults");
-  const Outcome run = monovbi_in(dir, "run " + kScenario + " --solver newmark " + kQuick + " --quiet");
-  ASSERT_EQ(run.exit_code, 0) << run.stderr_text;
-  const Outcome modes = monovbi_in(dir, "modes " + kScenario + " --count 3");
-  ASSERT_EQ(modes.exit_code, 0) << modes.stderr_text;
-  const Outcome vehicle = monovbi_in(dir, "modes " + kScenario + " --vehicle");
-  ASSERT_EQ(vehicle.exit_code, 0) << vehicle.stderr_text;
-  const Outcome irregularity =
+  const support::CliOutcome run = monovbi_in(dir, "run " + kScenario + " --solver newmark " + kQuick + " --quiet");
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const support::CliOutcome modes = monovbi_in(dir, "modes " + kScenario + " --count 3");
+  ASSERT_EQ(modes.exit_code, 0) << modes.err;
+  const support::CliOutcome vehicle = monovbi_in(dir, "modes " + kScenario + " --vehicle");
+  ASSERT_EQ(vehicle.exit_code, 0) << vehicle.err;
+  const support::CliOutcome irregularity =
       monovbi_in(dir, "irregularity " + kScenario + " --set irregularity.vertical=iso-a --no-plot");
-  ASSERT_EQ(irregularity.exit_code, 0) << irregularity.stderr_text;
+  ASSERT_EQ(irregularity.exit_code, 0) << irregularity.err;
 
   const fs::path results = dir / "out" / "yang-yau";
   EXPECT_TRUE(fs::exists(results / "history.csv"));
@@ -129,7 +109,7 @@ TEST(DefaultOutputFolders, RunModesAndIrregularityEachWriteTheirOwn) {
   for (const char* stray : {"modes.csv", "mode_shapes.csv", "vehicle_modes.csv", "profile.csv", "psd.csv"})
     EXPECT_FALSE(fs::exists(results / stray)) << stray;
   EXPECT_FALSE(fs::exists(results / "modes" / "profile.csv"));
-  EXPECT_NE(modes.stdout_text.find("out/yang-yau/modes/modes.csv"), std::string::npos) << modes.stdout_text;
+  EXPECT_NE(modes.out.find("out/yang-yau/modes/modes.csv"), std::string::npos) << modes.out;
   fs::remove_all(dir);
 }
 

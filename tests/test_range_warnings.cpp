@@ -22,6 +22,7 @@
 #include "model/track/csv.hpp"
 #include "tests/support/cli.hpp"
 #include "tests/support/run_scenario.hpp"
+#include "tests/support/scenario_text.hpp"
 #include "tests/support/tyre_extremes.hpp"
 
 namespace monovbi {
@@ -43,9 +44,7 @@ struct CliRun {
 
 /// `monovbi run scenarios/jiaoxin.toml` with the small run's settings and `sets`, into a fresh folder.
 CliRun run_jiaoxin(const std::string& name, const std::string& sets) {
-  const fs::path scratch = fs::temp_directory_path() / ("monovbi_range_" + std::to_string(::getpid()) + "_" + name);
-  fs::remove_all(scratch);
-  fs::create_directories(scratch);
+  const fs::path scratch = testing::fresh_dir("range", name);
   CliRun run{testing::run_cli("run " + testing::scenario_path("jiaoxin.toml") + kSmallRun + sets + " --quiet --out " +
                                   (scratch / "out").string(),
                               scratch),
@@ -243,13 +242,12 @@ TEST(RangeWarnings, MainScenarioSuspensionStaysWithinItsStops) {
 
 // A sweep: each case's summary.json has its warnings, stderr names the case, sweep.csv counts them.
 TEST(RangeWarnings, SweepCasesWarnEachAndSweepCsvCountsThem) {
-  const fs::path scratch = fs::temp_directory_path() / ("monovbi_range_" + std::to_string(::getpid()) + "_sweep");
-  fs::remove_all(scratch);
-  fs::create_directories(scratch);
-  std::ofstream(scratch / "sweep.toml") << "scenario = \"" << testing::scenario_path("jiaoxin.toml") << "\"\n"
-                                        << "[set]\nvehicle.cars = 1\noutput.duration = 0.3\noutput.rate = 100.0\n"
-                                        << "irregularity.vertical = \"none\"\nirregularity.lateral = \"none\"\n"
-                                        << "[grid]\nvehicle.speed_kmh = [30.0, 50.0]\n";
+  const fs::path scratch = testing::fresh_dir("range", "sweep");
+  testing::write_text(scratch / "sweep.toml",
+                      testing::toml_text::sweep_of(testing::scenario_path("jiaoxin.toml")) +
+                          "[set]\nvehicle.cars = 1\noutput.duration = 0.3\noutput.rate = 100.0\n"
+                          "irregularity.vertical = \"none\"\nirregularity.lateral = \"none\"\n"
+                          "[grid]\nvehicle.speed_kmh = [30.0, 50.0]\n");
   const fs::path out = scratch / "out";
   const testing::CliOutcome o =
       testing::run_cli("sweep " + (scratch / "sweep.toml").string() + " --jobs 1 --out " + out.string(), scratch);

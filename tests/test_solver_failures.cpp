@@ -1,15 +1,13 @@
 // A deliberately unstable or impossible case fails cleanly under every integrator: exit
 // code 3, one line on stderr naming the time and the integrator's flag, and nothing written.
 
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 #include <string>
 
 #include <gtest/gtest.h>
+
+#include "tests/support/cli.hpp"
 
 namespace {
 
@@ -25,19 +23,13 @@ class SolverFailure : public testing::TestWithParam<Failure> {};
 
 TEST_P(SolverFailure, ExitsWithThreeInOneLineAndWritesNothing) {
   const Failure& f = GetParam();
-  const fs::path dir = fs::temp_directory_path() / ("monovbi_solver_failure_" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
+  const fs::path dir = monovbi::testing::fresh_dir("solver_failure", "run");
   const fs::path out = dir / "out";
-  const std::string command = std::string(MONOVBI_BINARY) + " run " + MONOVBI_SOURCE_DIR +
-                              "/tests/bad_input/base.toml --solver " + f.solver + " " + f.sets + " --out " +
-                              out.string() + " >" + (dir / "stdout").string() + " 2>" + (dir / "stderr").string();
-  const int status = std::system(command.c_str());
-  std::ifstream in(dir / "stderr");
-  std::stringstream err;
-  err << in.rdbuf();
-  const std::string text = err.str();
-  EXPECT_EQ(WIFEXITED(status) ? WEXITSTATUS(status) : -1, 3) << text;
+  const std::string base = std::string(MONOVBI_SOURCE_DIR) + "/tests/bad_input/base.toml";
+  const auto o = monovbi::testing::run_cli(
+      "run " + base + " --solver " + f.solver + " " + f.sets + " --out " + out.string(), dir);
+  const std::string& text = o.err;
+  EXPECT_EQ(o.exit_code, 3) << text;
   EXPECT_TRUE(text.starts_with("solver failure at t = ")) << text;
   EXPECT_NE(text.find(std::string("[") + f.flag + "]"), std::string::npos) << text;
   EXPECT_EQ(text.find('\n'), text.size() - 1) << "one line: " << text;
@@ -68,22 +60,12 @@ INSTANTIATE_TEST_SUITE_P(
 // A sweep records each failing case (sweep.csv: solver_failure and the message), runs the
 // others, and exits with 3 at the end.
 TEST(SolverFailureInSweep, EveryIntegratorsFailureIsRecordedAndTheSweepGoesOn) {
-  const fs::path dir = fs::temp_directory_path() / ("monovbi_sweep_failure_" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
+  const fs::path dir = monovbi::testing::fresh_dir("solver_failure", "sweep");
   fs::copy_file(fs::path(MONOVBI_SOURCE_DIR) / "tests/bad_input/base.toml", dir / "base.toml");
-  std::ofstream(dir / "sweep.toml") << R"(scenario = "base.toml"
-[[case]]
-solver.name = "newmark-staggered"
-solver.beta = 0.01
-solver.gamma = 0.9
-solver.dt = 0.01
-[[case]]
-solver.name = "newmark"
-solver.beta = 0.01
-solver.gamma = 0.9
-solver.dt = 0.01
-[[case]]
+  // The Newmark schemes' failure of the run above: β < γ/2, and dt far above its limit.
+  const std::string unstable = "solver.beta = 0.01\nsolver.gamma = 0.9\nsolver.dt = 0.01\n";
+  std::ofstream(dir / "sweep.toml") << "scenario = \"base.toml\"\n[[case]]\nsolver.name = \"newmark-staggered\"\n"
+                                    << unstable << "[[case]]\nsolver.name = \"newmark\"\n" << unstable << R"([[case]]
 solver.name = "generalized-alpha"
 vehicle.stiffness = 1e30
 [[case]]
@@ -95,10 +77,9 @@ solver.max_steps = 1
 [[case]]
 solver.name = "newmark"
 )";
-  const std::string command = std::string(MONOVBI_BINARY) + " sweep " + (dir / "sweep.toml").string() + " --jobs 1 --out " +
-                              (dir / "out").string() + " >" + (dir / "log").string() + " 2>&1";
-  const int status = std::system(command.c_str());
-  EXPECT_EQ(WIFEXITED(status) ? WEXITSTATUS(status) : -1, 3);
+  const auto o =
+      monovbi::testing::run_cli("sweep " + (dir / "sweep.toml").string() + " --jobs 1 --out " + (dir / "out").string(), dir);
+  EXPECT_EQ(o.exit_code, 3);
   std::ifstream csv(dir / "out" / "sweep.csv");
   std::string header, row;
   std::getline(csv, header);

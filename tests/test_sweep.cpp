@@ -2,9 +2,6 @@
 // explicit cases, fixed keys), one-line errors for bad input, sweep.csv's columns from a
 // summary, the statistics over seeds, and the command's exit codes on a two-case sweep.
 
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include <algorithm>
 #include <cmath>
 #include <fstream>
@@ -18,47 +15,36 @@
 #include "app/sweep/sweep.hpp"
 #include "app/sweep/sweep_table.hpp"
 #include "model/track/csv.hpp"
+#include "tests/support/cli.hpp"
+#include "tests/support/error_message.hpp"
+#include "tests/support/run_scenario.hpp"
+#include "tests/support/scenario_text.hpp"
 #include "tests/support/tyre_extremes.hpp"
 
 namespace {
 
 namespace fs = std::filesystem;
 using namespace monovbi;
+namespace support = monovbi::testing;
 
 const std::string kBase = std::string(MONOVBI_SOURCE_DIR) + "/scenarios/yang-yau.toml";
 
-fs::path scratch(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("monovbi_sweep_" + std::to_string(::getpid()) + "_" + name);
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
+fs::path scratch(const std::string& name) { return support::fresh_dir("sweep", name); }
 
 /// Removes this process's scratch folders when the tests end.
 class ScratchCleanup : public ::testing::Environment {
  public:
-  void TearDown() override {
-    const std::string prefix = "monovbi_sweep_" + std::to_string(::getpid()) + "_";
-    for (const auto& entry : fs::directory_iterator(fs::temp_directory_path()))
-      if (entry.path().filename().string().rfind(prefix, 0) == 0) fs::remove_all(entry.path());
-  }
+  void TearDown() override { fs::remove_all(support::process_dir("sweep")); }
 };
 [[maybe_unused]] const ::testing::Environment* const kCleanup = ::testing::AddGlobalTestEnvironment(new ScratchCleanup);
 
 /// A sweep file in its own folder, on the Yang & Yau scenario unless `body` names another.
 fs::path sweep_file(const std::string& name, const std::string& body) {
-  const fs::path file = scratch(name) / "sweep.toml";
-  std::ofstream(file) << "scenario = \"" << kBase << "\"\n" << body;
-  return file;
+  return support::write_text(scratch(name) / "sweep.toml", support::toml_text::sweep_of(kBase) + body);
 }
 
 std::string error_of(const fs::path& file) {
-  try {
-    (void)load_sweep(file);
-  } catch (const ScenarioError& e) {
-    return e.what();
-  }
-  return "";
+  return support::error_message<ScenarioError>([&] { (void)load_sweep(file); });
 }
 
 TEST(SweepFile, GridAndPairedListsExpandInFileOrderFirstSlowest) {
@@ -249,19 +235,11 @@ TEST(SeedAggregate, GroupsCasesThatDifferOnlyInTheSeed) {
 
 // ---- the command ---------------------------------------------------------------------
 
-struct Outcome {
-  int exit_code;
-  std::string stderr_text;
-};
+using support::line_count;
 
-Outcome monovbi(const std::string& arguments, const fs::path& scratch_dir) {
-  const std::string command =
-      std::string(MONOVBI_BINARY) + " " + arguments + " >/dev/null 2>" + (scratch_dir / "stderr").string();
-  const int status = std::system(command.c_str());
-  std::ifstream in(scratch_dir / "stderr");
-  std::stringstream text;
-  text << in.rdbuf();
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, text.str()};
+/// `monovbi sweep FILE --out OUT FLAGS`, its streams written beside the file.
+support::CliOutcome sweep(const fs::path& file, const fs::path& out, const std::string& flags = "") {
+  return support::run_cli("sweep " + file.string() + " --out " + out.string() + flags, file.parent_path());
 }
 
 // Coarse steps and output: these tests check the command, not the physics.
@@ -277,18 +255,18 @@ vehicle.speed_kmh = [100.0, 150.0]
 TEST(SweepCommand, BadSweepExitsWithTwoAndWritesNothing) {
   const fs::path file = sweep_file("cli_bad", "[grid]\nvehicle.colour = [\"red\"]\n");
   const fs::path out = file.parent_path() / "out";
-  const Outcome o = monovbi("sweep " + file.string() + " --out " + out.string(), file.parent_path());
+  const support::CliOutcome o = sweep(file, out);
   EXPECT_EQ(o.exit_code, 2);
-  EXPECT_EQ(std::count(o.stderr_text.begin(), o.stderr_text.end(), '\n'), 1) << o.stderr_text;
-  EXPECT_NE(o.stderr_text.find("vehicle.colour"), std::string::npos) << o.stderr_text;
+  EXPECT_EQ(line_count(o.err), 1) << o.err;
+  EXPECT_NE(o.err.find("vehicle.colour"), std::string::npos) << o.err;
   EXPECT_FALSE(fs::exists(out));
 }
 
 TEST(SweepCommand, RunsCasesAndRefusesAnOccupiedFolderWithoutResume) {
   const fs::path file = sweep_file("cli_run", kTwoQuickCases);
   const fs::path out = file.parent_path() / "out";
-  const Outcome first = monovbi("sweep " + file.string() + " --out " + out.string() + " --jobs 2", file.parent_path());
-  ASSERT_EQ(first.exit_code, 0) << first.stderr_text;
+  const support::CliOutcome first = sweep(file, out, " --jobs 2");
+  ASSERT_EQ(first.exit_code, 0) << first.err;
   for (const char* id : {"0000", "0001"})
     for (const char* name : {"history.csv", "summary.json", "case.json"}) EXPECT_TRUE(fs::exists(out / "cases" / id / name));
   std::ifstream csv(out / "sweep.csv");
@@ -298,20 +276,21 @@ TEST(SweepCommand, RunsCasesAndRefusesAnOccupiedFolderWithoutResume) {
   EXPECT_EQ(row.rfind("0000,100.0,ok,", 0), 0u) << row;
   EXPECT_FALSE(fs::exists(out / "sweep_aggregate.csv"));  // no seeds varied
 
-  const Outcome again = monovbi("sweep " + file.string() + " --out " + out.string(), file.parent_path());
+  const support::CliOutcome again = sweep(file, out);
   EXPECT_EQ(again.exit_code, 2);
-  EXPECT_NE(again.stderr_text.find("not empty"), std::string::npos) << again.stderr_text;
+  EXPECT_NE(again.err.find("not empty"), std::string::npos) << again.err;
 
-  const Outcome resumed = monovbi("sweep " + file.string() + " --out " + out.string() + " --resume", file.parent_path());
-  EXPECT_EQ(resumed.exit_code, 0) << resumed.stderr_text;
-  EXPECT_NE(resumed.stderr_text.find("2 complete already, 0 to run"), std::string::npos) << resumed.stderr_text;
+  const support::CliOutcome resumed = sweep(file, out, " --resume");
+  EXPECT_EQ(resumed.exit_code, 0) << resumed.err;
+  EXPECT_NE(resumed.err.find("2 complete already, 0 to run"), std::string::npos) << resumed.err;
 
   // The same folder under a changed definition is refused.
-  std::ofstream(file) << "scenario = \"" << kBase << "\"\n[set]\nsolver.name = \"newmark\"\nsolver.dt = 1e-3\n"
-                      << "output.rate = 250.0\n[grid]\nvehicle.speed_kmh = [100.0, 120.0]\n";
-  const Outcome changed = monovbi("sweep " + file.string() + " --out " + out.string() + " --resume", file.parent_path());
+  support::write_text(file, support::toml_text::sweep_of(kBase) +
+                                "[set]\nsolver.name = \"newmark\"\nsolver.dt = 1e-3\noutput.rate = 250.0\n"
+                                "[grid]\nvehicle.speed_kmh = [100.0, 120.0]\n");
+  const support::CliOutcome changed = sweep(file, out, " --resume");
   EXPECT_EQ(changed.exit_code, 2);
-  EXPECT_NE(changed.stderr_text.find("its cases changed"), std::string::npos) << changed.stderr_text;
+  EXPECT_NE(changed.err.find("its cases changed"), std::string::npos) << changed.err;
 }
 
 // Each case's summary.json says what produced it: the sweep's fixed keys, then the case's
@@ -320,8 +299,8 @@ TEST(SweepCommand, RunsCasesAndRefusesAnOccupiedFolderWithoutResume) {
 TEST(SweepCommand, EachCaseSummaryRecordsItsProvenance) {
   const fs::path file = sweep_file("cli_provenance", kTwoQuickCases);
   const fs::path out = file.parent_path() / "out";
-  const Outcome o = monovbi("sweep " + file.string() + " --out " + out.string() + " --jobs 2", file.parent_path());
-  ASSERT_EQ(o.exit_code, 0) << o.stderr_text;
+  const support::CliOutcome o = sweep(file, out, " --jobs 2");
+  ASSERT_EQ(o.exit_code, 0) << o.err;
   std::ifstream in(out / "cases" / "0001" / "summary.json");
   const nlohmann::json p = nlohmann::json::parse(in).at("provenance");
   EXPECT_EQ(p["overrides"], nlohmann::json({"solver.name=\"newmark\"", "solver.dt=0.001", "output.rate=250.0",
@@ -349,8 +328,8 @@ solver.name = "newmark"
 solver.dt = 1e-3
 )");
   const fs::path out = file.parent_path() / "out";
-  const Outcome o = monovbi("sweep " + file.string() + " --out " + out.string(), file.parent_path());
-  ASSERT_EQ(o.exit_code, 3) << o.stderr_text;
+  const support::CliOutcome o = sweep(file, out);
+  ASSERT_EQ(o.exit_code, 3) << o.err;
   std::ifstream csv(out / "sweep.csv");
   std::string header, failed, ok;
   std::getline(csv, header), std::getline(csv, failed), std::getline(csv, ok);
@@ -365,8 +344,8 @@ solver.dt = 1e-3
 // on the R = 150 m curve, whose signed forces go below its lowest radial one.
 TEST(SweepCommand, TyreColumnsAreTheCaseTyresExtremesPerKindOfForce) {
   const fs::path dir = scratch("tyres");
-  std::ofstream(dir / "sweep.toml") << "scenario = \"" << MONOVBI_SOURCE_DIR << "/scenarios/jiaoxin-braking.toml\"\n"
-                                    << R"([set]
+  support::write_text(dir / "sweep.toml", support::toml_text::sweep_of(support::scenario_path("jiaoxin-braking.toml")) +
+                                              R"([set]
 vehicle.cars = 1
 vehicle.motion.start_station = -12.0
 output.duration = 0.05
@@ -374,9 +353,9 @@ irregularity.vertical = "none"
 irregularity.lateral = "none"
 [grid]
 alignment.radius = [150.0]
-)";
-  const Outcome o = monovbi("sweep " + (dir / "sweep.toml").string() + " --out " + (dir / "out").string(), dir);
-  ASSERT_EQ(o.exit_code, 0) << o.stderr_text;
+)");
+  const support::CliOutcome o = sweep(dir / "sweep.toml", dir / "out");
+  ASSERT_EQ(o.exit_code, 0) << o.err;
   std::ifstream csv(dir / "out" / "sweep.csv");
   std::string header, row;
   std::getline(csv, header), std::getline(csv, row);
@@ -389,7 +368,7 @@ alignment.radius = [150.0]
     }
     return std::stod(cells[static_cast<std::size_t>(it - names.begin())]);
   };
-  const auto extremes = monovbi::testing::tyre_extremes(dir / "out" / "cases" / "0000" / "tyres.csv");
+  const auto extremes = support::tyre_extremes(dir / "out" / "cases" / "0000" / "tyres.csv");
   ASSERT_EQ(extremes.size(), 3u);
   EXPECT_GT(extremes.at("radial").min, 0.0);
   EXPECT_LT(extremes.at("lateral").min, 0.0);  // so a minimum over every column would not be the radial one

@@ -14,6 +14,7 @@
 #include "app/validate/measured.hpp"
 #include "app/validate/validate.hpp"
 #include "tests/support/cli.hpp"
+#include "tests/support/error_message.hpp"
 #include "tests/support/run_scenario.hpp"
 
 namespace monovbi {
@@ -21,26 +22,11 @@ namespace {
 
 namespace fs = std::filesystem;
 
-fs::path temp_dir() {
-  const fs::path dir = fs::temp_directory_path() / fmt::format("monovbi_validate_{}", ::getpid());
-  fs::create_directories(dir);
-  return dir;
-}
-
-fs::path write_file(const std::string& name, const std::string& text) {
-  const fs::path path = temp_dir() / name;
-  std::ofstream(path) << text;
-  return path;
-}
+const testing::ProcessFolder kFolder{"validate"};
 
 /// The ScenarioError message of reading `text` as a measured file (empty: no error).
 std::string reading_error(const std::string& name, const std::string& text) {
-  try {
-    (void)read_measured(write_file(name, text));
-  } catch (const ScenarioError& e) {
-    return e.what();
-  }
-  return "";
+  return testing::error_message<ScenarioError>([&] { (void)read_measured(kFolder.write(name, text)); });
 }
 
 void expect_error(const std::string& name, const std::string& text, int line, const std::string& value) {
@@ -79,7 +65,7 @@ TEST(MeasuredFiles, HistoryErrorsNameFileLineAndValue) {
 
 TEST(MeasuredFiles, ReadsBothFormatsInSI) {
   const auto table = std::get<PeakTable>(
-      read_measured(write_file("ok_peaks.csv", kPeakHeader + "40,car1.az,0.05,g,0.01\n50,span1.mid.uz,2.4,mm,\n")));
+      read_measured(kFolder.write("ok_peaks.csv", kPeakHeader + "40,car1.az,0.05,g,0.01\n50,span1.mid.uz,2.4,mm,\n")));
   ASSERT_EQ(table.rows.size(), 2u);
   EXPECT_DOUBLE_EQ(table.rows[0].value, 0.05 * 9.80665);
   EXPECT_DOUBLE_EQ(*table.rows[0].tolerance, 0.01 * 9.80665);
@@ -87,7 +73,7 @@ TEST(MeasuredFiles, ReadsBothFormatsInSI) {
   EXPECT_DOUBLE_EQ(table.rows[1].value, 2.4e-3);
   EXPECT_FALSE(table.rows[1].tolerance);
   const auto h = std::get<MeasuredHistory>(read_measured(
-      write_file("ok_history.csv",
+      kFolder.write("ok_history.csv",
                  "# SYNTHETIC\n# sampling_rate_hz = 200\n# t0_s = 0.25\n# speed_kmh = 60\ncar1.az,car1.ay\n"
                  "1,2\n3,4\n5,6\n")));
   EXPECT_EQ(h.channels, (std::vector<std::string>{"car1.az", "car1.ay"}));
@@ -101,7 +87,7 @@ TEST(MeasuredFiles, ReadsBothFormatsInSI) {
 TEST(ValidationFile, ErrorsNameTheKey) {
   auto error = [](const std::string& text) {
     try {
-      (void)read_validation_file(write_file("cases.toml", text));
+      (void)read_validation_file(kFolder.write("cases.toml", text));
     } catch (const ScenarioError& e) {
       return std::string(e.what());
     }
@@ -113,9 +99,9 @@ TEST(ValidationFile, ErrorsNameTheKey) {
   EXPECT_NE(error(base + "metric = \"max\"\n").find("case[1].metric: 'max'"), std::string::npos);
   EXPECT_NE(error("[[case]]\nscenario = \"s.toml\"\n").find("case[1].measured: missing"), std::string::npos);
   EXPECT_NE(error("[[case]\n").find("cases.toml:1:"), std::string::npos);
-  const auto cases = read_validation_file(write_file("cases.toml", base + "band_hz = [0.5, 30]\nwindow_s = [1, 2]\n"));
+  const auto cases = read_validation_file(kFolder.write("cases.toml", base + "band_hz = [0.5, 30]\nwindow_s = [1, 2]\n"));
   ASSERT_EQ(cases.size(), 1u);
-  EXPECT_EQ(cases[0].scenario, temp_dir() / "s.toml");
+  EXPECT_EQ(cases[0].scenario, kFolder.path() / "s.toml");
   EXPECT_DOUBLE_EQ(cases[0].processing.band_high_hz, 30);
   EXPECT_DOUBLE_EQ(*cases[0].processing.window.end, 2);
 }
@@ -209,28 +195,28 @@ TEST(Validate, BandAboveNyquistOrEmptyWindowIsBadInput) {
 
 using Outcome = testing::CliOutcome;
 
-Outcome monovbi(const std::string& arguments) { return testing::run_cli(arguments, temp_dir()); }
+Outcome monovbi(const std::string& arguments) { return testing::run_cli(arguments, kFolder.path()); }
 
 fs::path write_history(const std::string& name, const MeasuredHistory& h) {
   std::string text =
       "# SYNTHETIC test record\n# sampling_rate_hz = 500\n" + fmt::format("{}\n", fmt::join(h.channels, ","));
   for (std::size_t i = 0; i < h.values[0].size(); ++i)
     text += fmt::format("{:.17g},{:.17g}\n", h.values[0][i], h.values[1][i]);
-  return write_file(name, text);
+  return kFolder.write(name, text);
 }
 
 // Exit codes: 0 all pass, 4 some fail, 2 a malformed file (one line, nothing written).
 TEST(ValidateCommand, ExitCodes) {
   const std::string scenario = testing::scenario_path("yang-yau.toml");
-  const fs::path out = temp_dir() / "out";
+  const fs::path out = kFolder.path() / "out";
   fs::remove_all(out);
   const std::string common = fmt::format(" --scenario {} --band 1 40 --no-plot --out {}", scenario, out.string());
 
   const Outcome bad = monovbi("validate --measured " +
-                              write_file("bad.csv", kPeakHeader + "100,car1.az,x1,m/s^2,\n").string() + common);
+                              kFolder.write("bad.csv", kPeakHeader + "100,car1.az,x1,m/s^2,\n").string() + common);
   EXPECT_EQ(bad.exit_code, 2) << bad.err;
   EXPECT_NE(bad.err.find("bad.csv:3: value: 'x1'"), std::string::npos) << bad.err;
-  EXPECT_EQ(std::count(bad.err.begin(), bad.err.end(), '\n'), 1) << bad.err;
+  EXPECT_EQ(testing::line_count(bad.err), 1) << bad.err;
   EXPECT_FALSE(fs::exists(out));
 
   const Outcome pass =

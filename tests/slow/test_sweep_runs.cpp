@@ -13,41 +13,30 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <string>
 #include <thread>
 
 #include <gtest/gtest.h>
 
+#include "tests/support/cli.hpp"
+#include "tests/support/scenario_text.hpp"
+
 namespace {
 
 namespace fs = std::filesystem;
+namespace support = monovbi::testing;
+using support::read_text;
+using support::shell;
 
 constexpr int kCases = 6;
 
-fs::path scratch(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("monovbi_sweep_runs_" + std::to_string(::getpid()) + "_" + name);
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
+fs::path scratch(const std::string& name) { return support::fresh_dir("sweep_runs", name); }
 
 fs::path write_sweep(const fs::path& dir) {
-  const fs::path file = dir / "sweep.toml";
-  std::ofstream(file) << "scenario = \"" << MONOVBI_SOURCE_DIR << "/scenarios/jiaoxin.toml\"\n"
-                      << "[set]\nvehicle.cars = 1\noutput.duration = 0.6\n"
-                      << "[grid]\nvehicle.speed_kmh = [40.0, 50.0]\nirregularity.seed = [1, 2, 3]\n";
-  return file;
-}
-
-std::string slurp(const fs::path& path) {
-  std::ifstream in(path);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
-int shell(const std::string& command) {
-  const int status = std::system(command.c_str());
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return support::write_text(dir / "sweep.toml",
+                             support::toml_text::sweep_of(std::string(MONOVBI_SOURCE_DIR) + "/scenarios/jiaoxin.toml") +
+                                 "[set]\nvehicle.cars = 1\noutput.duration = 0.6\n"
+                                 "[grid]\nvehicle.speed_kmh = [40.0, 50.0]\nirregularity.seed = [1, 2, 3]\n");
 }
 
 std::vector<std::string> split_csv_line(const std::string& line) {
@@ -65,7 +54,7 @@ std::vector<std::string> split_csv_line(const std::string& line) {
 
 /// sweep.csv without its timing.* columns, cell by cell.
 std::vector<std::vector<std::string>> without_timings(const fs::path& csv) {
-  std::istringstream in(slurp(csv));
+  std::istringstream in(read_text(csv));
   std::string line;
   std::vector<std::vector<std::string>> rows;
   std::vector<bool> keep;
@@ -87,7 +76,7 @@ fs::path reference_sweep() {
   const fs::path out = dir / "out";
   const int code = shell(std::string(MONOVBI_BINARY) + " sweep " + write_sweep(dir).string() + " --out " +
                          out.string() + " --jobs 2 2>" + (dir / "stderr").string());
-  EXPECT_EQ(code, 0) << slurp(dir / "stderr");
+  EXPECT_EQ(code, 0) << read_text(dir / "stderr");
   return out;
 }
 
@@ -138,7 +127,7 @@ TEST(SweepRuns, KilledAndResumedSweepGivesTheSameTables) {
   ::kill(child, SIGKILL);
   int status = 0;
   ::waitpid(child, &status, 0);
-  ASSERT_TRUE(WIFSIGNALED(status)) << "the sweep ended before it could be killed: " << slurp(dir / "killed.stderr");
+  ASSERT_TRUE(WIFSIGNALED(status)) << "the sweep ended before it could be killed: " << read_text(dir / "killed.stderr");
   const std::size_t survived = complete_cases(out);
   ASSERT_GE(survived, 1u);
   ASSERT_LT(survived, static_cast<std::size_t>(kCases));
@@ -146,12 +135,12 @@ TEST(SweepRuns, KilledAndResumedSweepGivesTheSameTables) {
 
   const int code = shell(std::string(MONOVBI_BINARY) + " sweep " + file.string() + " --out " + out.string() +
                          " --resume --jobs 2 2>" + (dir / "resumed.stderr").string());
-  const std::string log = slurp(dir / "resumed.stderr");
+  const std::string log = read_text(dir / "resumed.stderr");
   ASSERT_EQ(code, 0) << log;
   EXPECT_NE(log.find(std::to_string(survived) + " complete already, " + std::to_string(kCases - survived) + " to run"),
             std::string::npos) << log;
   EXPECT_EQ(without_timings(out / "sweep.csv"), without_timings(reference / "sweep.csv"));
-  EXPECT_EQ(slurp(out / "sweep_aggregate.csv"), slurp(reference / "sweep_aggregate.csv"));
+  EXPECT_EQ(read_text(out / "sweep_aggregate.csv"), read_text(reference / "sweep_aggregate.csv"));
   for (const auto& entry : fs::directory_iterator(out / "cases"))
     EXPECT_NE(entry.path().extension(), ".partial") << "a half case left behind: " << entry.path();
   if (!HasFailure()) fs::remove_all(dir), fs::remove_all(reference.parent_path());
@@ -168,11 +157,11 @@ TEST(SweepRuns, MpiSweepOnTwoRanksMatchesTheThreadedOne) {
   const int code = shell("OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 " + std::string(MONOVBI_MPIEXEC) +
                          " -np 2 --oversubscribe " + MONOVBI_BINARY + " sweep " + write_sweep(dir).string() +
                          " --out " + out.string() + " --jobs 1 2>" + (dir / "stderr").string());
-  const std::string log = slurp(dir / "stderr");
+  const std::string log = read_text(dir / "stderr");
   ASSERT_EQ(code, 0) << log;
   EXPECT_NE(log.find("rank 1/2: sweep"), std::string::npos) << log;
   EXPECT_EQ(without_timings(out / "sweep.csv"), without_timings(reference / "sweep.csv"));
-  EXPECT_EQ(slurp(out / "sweep_aggregate.csv"), slurp(reference / "sweep_aggregate.csv"));
+  EXPECT_EQ(read_text(out / "sweep_aggregate.csv"), read_text(reference / "sweep_aggregate.csv"));
   if (!HasFailure()) fs::remove_all(dir), fs::remove_all(reference.parent_path());
 #endif
 }
