@@ -11,11 +11,11 @@
 
 #include <fmt/format.h>
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include "validation/closed_forms/fryba.hpp"
 #include "validation/closed_forms/moving_force_modal.hpp"
 #include "tests/support/run_scenario.hpp"
+#include "tests/support/temp_files.hpp"
 
 namespace monovbi {
 namespace {
@@ -40,8 +40,7 @@ RunResult run_fryba_without_speed(const std::vector<std::string>& sets, const st
                        line.find_first_not_of(" \t", first + 5) == line.find('=', first);
     if (!speed) out << line << '\n';
   }
-  const auto copy = std::filesystem::path(::testing::TempDir()) / fmt::format("braking-{}-{}.toml", ::getpid(), tag);
-  std::ofstream(copy) << out.str();
+  const auto copy = testing::write_temp_file("braking_force_reference", tag + ".toml", out.str());
   std::vector<Override> overrides;
   for (const auto& s : sets) overrides.push_back(parse_override(s));
   const Simulation simulation(load_scenario(copy, overrides));

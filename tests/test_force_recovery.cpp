@@ -14,11 +14,11 @@
 
 #include <fmt/format.h>
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include "model/vehicle/monorail.hpp"
 #include "model/vehicle/vehicle.hpp"
 #include "tests/support/run_scenario.hpp"
+#include "tests/support/temp_files.hpp"
 
 namespace monovbi {
 namespace {
@@ -38,12 +38,9 @@ std::string jiaoxin_with(const std::string& vehicle, const std::string& extra = 
     if (!in_vehicle) out << line << "\n";
   }
   out << extra << "\n";
-  // A name of its own per process and content: ctest runs this file's tests in parallel, and
-  // two of them may write the same text while the other reads it.
-  const auto path = std::filesystem::path(::testing::TempDir()) /
-                    fmt::format("jiaoxin-{}-{:016x}.toml", ::getpid(), std::hash<std::string>{}(out.str()));
-  std::ofstream(path) << out.str();
-  return path.string();
+  // A name of its own per content as well: two of this process's runs may want different texts.
+  const std::string name = fmt::format("jiaoxin-{:016x}.toml", std::hash<std::string>{}(out.str()));
+  return testing::write_temp_file("force_recovery", name, out.str()).string();
 }
 
 /// A single sprung mass (Yang & Yau's car) on the shipped viaduct, instead of the train.

@@ -5,7 +5,6 @@
 
 #include <fmt/format.h>
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <chrono>
 #include <cmath>
@@ -19,7 +18,9 @@
 
 #include "analysis/welch.hpp"
 #include "model/track/irregularity.hpp"
+#include "tests/support/error_message.hpp"
 #include "tests/support/sampling_band.hpp"
+#include "tests/support/temp_files.hpp"
 
 namespace monovbi {
 namespace {
@@ -27,20 +28,13 @@ namespace {
 constexpr double pi = std::numbers::pi;
 
 std::filesystem::path write_file(const std::string& name, const std::string& text) {
-  const auto path = std::filesystem::path(::testing::TempDir()) / fmt::format("monovbi_irregularity_{}_{}", ::getpid(), name);
-  std::ofstream(path) << text;
-  return path;
+  return testing::write_temp_file("irregularity", name, text);
 }
 
 // The message of the std::invalid_argument that `f` throws ("" if it throws none).
 template <class F>
 std::string error_of(F&& f) {
-  try {
-    f();
-  } catch (const std::invalid_argument& e) {
-    return e.what();
-  }
-  return "";
+  return testing::error_message<std::invalid_argument>(std::forward<F>(f));
 }
 
 using testing::band;

@@ -7,7 +7,9 @@
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include "tests/support/error_message.hpp"
 #include "tests/support/run_scenario.hpp"
+#include "tests/support/temp_files.hpp"
 
 namespace monovbi {
 namespace {
@@ -24,21 +26,14 @@ Scenario yang_yau(const std::vector<std::string>& sets) {
 }
 
 void expect_error(const std::vector<std::string>& sets, const std::vector<std::string>& fragments) {
-  try {
-    const Scenario s = yang_yau(sets);
-    const Simulation simulation(s);
-    FAIL() << "no error for " << fragments.front();
-  } catch (const ScenarioError& e) {
-    const std::string message = e.what();
-    EXPECT_EQ(message.find('\n'), std::string::npos) << message;
-    for (const auto& f : fragments) EXPECT_NE(message.find(f), std::string::npos) << message << " lacks " << f;
-  }
+  const std::string message =
+      testing::error_message<ScenarioError>([&] { const Simulation simulation(yang_yau(sets)); });
+  ASSERT_FALSE(message.empty()) << "no error for " << fragments.front();
+  testing::expect_one_line_with(message, fragments);
 }
 
 std::filesystem::path write_temp(const std::string& name, const std::string& text) {
-  const auto path = std::filesystem::temp_directory_path() / (std::to_string(::getpid()) + "_" + name);
-  std::ofstream(path) << text;
-  return path;
+  return testing::write_temp_file("irregularity_scenario", name, text);
 }
 
 TEST(IrregularityScenario, BadInputNamesTheKeyOrLine) {
