@@ -118,14 +118,12 @@ TwoMassChain free_undamped_chain() {
 /// The chain with one more spring, from m1 to ground, whose force s(u₁) is nonlinear, so
 /// that Newton needs more than one correction per step. Its subsystem tangents stay the
 /// linear chain's, as a model's constant blocks leave out what moves.
-class ChainWithSpring final : public SecondOrderSystem {
+class ChainWithSpring final : public testing::OnTwoMassChain {
  public:
   using Law = std::function<double(double)>;
   ChainWithSpring(Law force, Law stiffness)
       : force_(std::move(force)), stiffness_(std::move(stiffness)) {}
 
-  Index size() const override { return chain_.size(); }
-  const Vector& mass_diagonal() const override { return chain_.mass_diagonal(); }
   void residual(double t, const Vector& u, const Vector& v, const Vector& a,
                 Vector& r) const override {
     chain_.residual(t, u, v, a, r);
@@ -136,21 +134,8 @@ class ChainWithSpring final : public SecondOrderSystem {
     chain_.tangent(t, u, v, c, G);
     G.coeffRef(0, 0) += c.stiffness * stiffness_(u[0]);
   }
-  std::uint64_t pattern_epoch(double t) const override { return chain_.pattern_epoch(t); }
-  std::vector<double> breakpoints(double t0, double t1) const override {
-    return chain_.breakpoints(t0, t1);
-  }
-  std::span<const Subsystem> subsystems() const override { return chain_.subsystems(); }
-  void subsystem_tangent(std::size_t s, TangentCoefficients c, SparseMatrix& G) const override {
-    chain_.subsystem_tangent(s, c, G);
-  }
-  void interaction_forces(double t, const Vector& u, const Vector& v, Vector& F) const override {
-    chain_.interaction_forces(t, u, v, F);
-  }
-  std::string unknown_name(Index i) const override { return chain_.unknown_name(i); }
 
  private:
-  TwoMassChain chain_;
   Law force_, stiffness_;
 };
 

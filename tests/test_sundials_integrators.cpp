@@ -122,32 +122,13 @@ TEST_P(SundialsIntegrator, ImpossibleStepBudgetThrowsSolverError) {
 }
 
 /// TwoMassChain whose residual throws once t passes 0.3 s.
-class FailingChain final : public SecondOrderSystem {
+class FailingChain final : public testing::OnTwoMassChain {
  public:
-  Index size() const override { return chain_.size(); }
-  const Vector& mass_diagonal() const override { return chain_.mass_diagonal(); }
   void residual(double t, const Vector& u, const Vector& v, const Vector& a,
                 Vector& r) const override {
     if (t > 0.3) throw std::runtime_error("model left its domain");
     chain_.residual(t, u, v, a, r);
   }
-  void tangent(double t, const Vector& u, const Vector& v, TangentCoefficients c,
-               SparseMatrix& G) const override {
-    chain_.tangent(t, u, v, c, G);
-  }
-  std::uint64_t pattern_epoch(double t) const override { return chain_.pattern_epoch(t); }
-  std::vector<double> breakpoints(double, double) const override { return {}; }
-  std::span<const Subsystem> subsystems() const override { return chain_.subsystems(); }
-  void subsystem_tangent(std::size_t s, TangentCoefficients c, SparseMatrix& G) const override {
-    chain_.subsystem_tangent(s, c, G);
-  }
-  void interaction_forces(double t, const Vector& u, const Vector& v, Vector& F) const override {
-    chain_.interaction_forces(t, u, v, F);
-  }
-  std::string unknown_name(Index i) const override { return chain_.unknown_name(i); }
-
- private:
-  TwoMassChain chain_;
 };
 
 // Exact solution: none needed; an exception thrown by the model inside a SUNDIALS callback must
@@ -482,13 +463,7 @@ class DenseSystem final : public SecondOrderSystem {
     r = mass_.cwiseProduct(a) + C_ * v + K_ * u;
   }
   void tangent(double, const Vector&, const Vector&, TangentCoefficients c, SparseMatrix& G) const override {
-    const Eigen::Matrix3d dense = c.mass * Eigen::Matrix3d(mass_.asDiagonal()) + c.damping * C_ + c.stiffness * K_;
-    std::vector<Triplet> entries;
-    for (Index j = 0; j < 3; ++j)
-      for (Index i = 0; i < 3; ++i) entries.emplace_back(i, j, dense(i, j));
-    G.resize(3, 3);
-    G.setFromTriplets(entries.begin(), entries.end());
-    G.makeCompressed();
+    testing::store_every_entry(c.mass * Eigen::Matrix3d(mass_.asDiagonal()) + c.damping * C_ + c.stiffness * K_, G);
   }
   std::uint64_t pattern_epoch(double) const override { return 7; }
   std::vector<double> breakpoints(double, double) const override { return {}; }

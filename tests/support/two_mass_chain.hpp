@@ -10,12 +10,24 @@
 #include <array>
 #include <cmath>
 #include <string>
+#include <vector>
 
 #include <unsupported/Eigen/MatrixFunctions>
 
 #include "core/second_order_system.hpp"
 
 namespace monovbi::testing {
+
+/// `dense` stored in G with every entry, zeros included: the pattern must not depend on the
+/// coefficients.
+inline void store_every_entry(const Eigen::MatrixXd& dense, SparseMatrix& G) {
+  std::vector<Triplet> entries;
+  for (Index j = 0; j < dense.cols(); ++j)
+    for (Index i = 0; i < dense.rows(); ++i) entries.emplace_back(i, j, dense(i, j));
+  G.resize(dense.rows(), dense.cols());
+  G.setFromTriplets(entries.begin(), entries.end());
+  G.makeCompressed();
+}
 
 class TwoMassChain final : public SecondOrderSystem {
  public:
@@ -39,15 +51,8 @@ class TwoMassChain final : public SecondOrderSystem {
 
   void tangent(double, const Vector&, const Vector&, TangentCoefficients c,
                SparseMatrix& G) const override {
-    const Eigen::Matrix2d Gd = c.mass * Eigen::Matrix2d(mass_.asDiagonal()) +
-                               c.damping * damping() + c.stiffness * stiffness();
-    // Every entry stored, zeros included: the pattern must not depend on the coefficients.
-    std::vector<Triplet> entries;
-    for (Index j = 0; j < 2; ++j)
-      for (Index i = 0; i < 2; ++i) entries.emplace_back(i, j, Gd(i, j));
-    G.resize(2, 2);
-    G.setFromTriplets(entries.begin(), entries.end());
-    G.makeCompressed();
+    store_every_entry(c.mass * Eigen::Matrix2d(mass_.asDiagonal()) + c.damping * damping() + c.stiffness * stiffness(),
+                      G);
   }
 
   std::uint64_t pattern_epoch(double) const override { return 0; }
@@ -103,6 +108,32 @@ class TwoMassChain final : public SecondOrderSystem {
   }
   Vector mass_ = Vector(2);
   std::array<Subsystem, 2> parts_{Subsystem{"a", 0, 1}, Subsystem{"b", 1, 2}};
+};
+
+/// The chain under a model that changes part of it: every call not overridden passes to the chain.
+class OnTwoMassChain : public SecondOrderSystem {
+ public:
+  Index size() const override { return chain_.size(); }
+  const Vector& mass_diagonal() const override { return chain_.mass_diagonal(); }
+  void residual(double t, const Vector& u, const Vector& v, const Vector& a, Vector& r) const override {
+    chain_.residual(t, u, v, a, r);
+  }
+  void tangent(double t, const Vector& u, const Vector& v, TangentCoefficients c, SparseMatrix& G) const override {
+    chain_.tangent(t, u, v, c, G);
+  }
+  std::uint64_t pattern_epoch(double t) const override { return chain_.pattern_epoch(t); }
+  std::vector<double> breakpoints(double t0, double t1) const override { return chain_.breakpoints(t0, t1); }
+  std::span<const Subsystem> subsystems() const override { return chain_.subsystems(); }
+  void subsystem_tangent(std::size_t s, TangentCoefficients c, SparseMatrix& G) const override {
+    chain_.subsystem_tangent(s, c, G);
+  }
+  void interaction_forces(double t, const Vector& u, const Vector& v, Vector& F) const override {
+    chain_.interaction_forces(t, u, v, F);
+  }
+  std::string unknown_name(Index i) const override { return chain_.unknown_name(i); }
+
+ protected:
+  TwoMassChain chain_;
 };
 
 }  // namespace monovbi::testing
