@@ -1,6 +1,7 @@
 // The forces bridge engineers design for: the bearings' reactions and the pier bases' forces
 // and moments, and the dynamic amplification against the train crawling.
 
+#include <algorithm>
 #include <cmath>
 
 #include <gtest/gtest.h>
@@ -38,6 +39,17 @@ double sum_of(const BridgeForces& forces, const std::vector<double>& values, con
   return sum;
 }
 
+/// The value of the column `name` among the forces' columns.
+double column_value(const BridgeForces& forces, const std::vector<double>& values, const std::string& name) {
+  const auto& columns = forces.columns();
+  const auto it = std::find(columns.begin(), columns.end(), name);
+  if (it == columns.end()) {
+    ADD_FAILURE() << name << " is not among the bridge forces' columns";
+    return std::nan("");
+  }
+  return values[static_cast<std::size_t>(it - columns.begin())];
+}
+
 // A train standing on the curved, canted viaduct (the finite-element bridge): the bearings
 // carry the girders' weight and the tyres' loads, and the foundations (the abutments'
 // bearings and the pier bases) the piers' weight too, to round-off. The tyres' loads add up
@@ -66,8 +78,9 @@ TEST(BridgeForces, StaticReactionsCarryTheTrainAndTheStructure) {
   const double piers = kGravity * static_cast<double>(scenario.bridge.spans.size() - 1) *
                        (pier.section.mass_per_length * pier.height + pier.cap_section.mass_per_length * pier.cap_length);
   EXPECT_NEAR(sum_of(forces, values, "span", ".fz"), tyres + girders, 1e-10 * (tyres + girders));
-  // The abutments: span 1's start and span 3's end (four columns per bearing).
-  const double foundations = sum_of(forces, values, "pier", ".fz") + values[2] + values[4 * 5 + 2];
+  // The abutments: span 1's start and span 3's end.
+  const double foundations = sum_of(forces, values, "pier", ".fz") + column_value(forces, values, "span1.bearing_start.fz") +
+                             column_value(forces, values, "span3.bearing_end.fz");
   EXPECT_NEAR(foundations, tyres + girders + piers, 1e-10 * (tyres + girders + piers));
   EXPECT_NEAR(sum_of(forces, forces.self_weight(), "span", ".fz"), girders, 1e-10 * girders);
 
@@ -80,7 +93,7 @@ TEST(BridgeForces, StaticReactionsCarryTheTrainAndTheStructure) {
   EXPECT_NEAR(tyres, train_weight, 4 * std::pow(h * curvature, 2) * train_weight);
   EXPECT_NE(tyres, train_weight);  // the bound above is not vacuous: the chords do show
   // An expansion bearing slides: no longitudinal force.
-  EXPECT_NEAR(values[4 + 0], 0.0, 1e-9 * train_weight);  // span 1's end
+  EXPECT_NEAR(column_value(forces, values, "span1.bearing_end.fx"), 0.0, 1e-9 * train_weight);
 }
 
 // On a straight, level viaduct the tyres' loads are the train's weight to round-off, and so
@@ -105,10 +118,11 @@ TEST(BridgeForces, BeforeTheTrainArrivesOnlyTheWeight) {
   // t = 0 puts the leading tyre on span 1's first bearing: a little earlier.
   const double t = -0.5;
   const std::vector<double> values = forces_at(simulation, t, simulation.static_state(t));
-  const std::vector<double>& weight = simulation.bridge_forces()->self_weight();
+  const BridgeForces& forces = *simulation.bridge_forces();
+  const std::vector<double>& weight = forces.self_weight();
   ASSERT_EQ(values.size(), weight.size());
-  for (std::size_t k = 0; k < values.size(); ++k)
-    EXPECT_NEAR(values[k], weight[k], 1e-9 * std::abs(weight[2])) << simulation.bridge_forces()->columns()[k];
+  const double scale = std::abs(column_value(forces, weight, "span1.bearing_start.fz"));  // a bearing's share
+  for (std::size_t k = 0; k < values.size(); ++k) EXPECT_NEAR(values[k], weight[k], 1e-9 * scale) << forces.columns()[k];
 }
 
 // At 2 m/s the train's passage is quasi-static: a load crossing a span of first frequency f
