@@ -12,7 +12,6 @@ namespace monovbi::analysis {
 
 namespace {
 
-constexpr double pi = std::numbers::pi;
 
 /// Annex A, Table A.2 parameters (Hz, Q). f5 = f6 = 0: no upward step.
 struct WeightingParameters {
@@ -50,9 +49,9 @@ Iso2631Weighting comfort_weighting(Axis axis) {
 }
 
 std::complex<double> iso2631_analog_response(Iso2631Weighting weighting, double frequency_hz) {
-  const std::complex<double> s(0.0, 2 * pi * frequency_hz);
+  const std::complex<double> s(0.0, 2 * std::numbers::pi * frequency_hz);
   std::complex<double> h = 1.0;
-  for (const AnalogSection& q : sections(weighting, [](double f) { return 2 * pi * f; }))
+  for (const AnalogSection& q : sections(weighting, [](double f) { return 2 * std::numbers::pi * f; }))
     h *= (q.n2 * s * s + q.n1 * s + q.n0) / (q.d2 * s * s + q.d1 * s + q.d0);
   return h;
 }

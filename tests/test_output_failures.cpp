@@ -4,17 +4,14 @@
 // The full disk is /dev/full behind the partial file's name: every write to it fails with
 // ENOSPC, as on a disk with no space left.
 
-#include <unistd.h>
-
-#include <algorithm>
 #include <filesystem>
-#include <fstream>
 #include <string>
 
 #include <gtest/gtest.h>
 
 #include "tests/support/cli.hpp"
 #include "tests/support/run_scenario.hpp"
+#include "tests/support/temp_files.hpp"
 
 namespace monovbi {
 namespace {
@@ -26,14 +23,11 @@ constexpr int kOutputFailure = 5;  // docs/output.md, "Exit codes"
 class OutputFailure : public ::testing::Test {
  protected:
   void SetUp() override {
-    const auto* test = ::testing::UnitTest::GetInstance()->current_test_info();
-    scratch_ = fs::temp_directory_path() / ("monovbi_output_failure_" + std::to_string(::getpid()) + "_" + test->name());
-    fs::remove_all(scratch_);
-    fs::create_directories(scratch_);
+    scratch_ = testing::fresh_dir("output_failure", ::testing::UnitTest::GetInstance()->current_test_info()->name());
   }
   void TearDown() override { fs::remove_all(scratch_); }
 
-  /// `monovbi ARGUMENTS` on the Yang & Yau scenario (a fraction of a second).
+  /// `monovbi COMMAND yang-yau.toml ARGUMENTS` (a fraction of a second).
   testing::CliOutcome run(const std::string& command, const std::string& arguments) const {
     return testing::run_cli(command + " " + testing::scenario_path("yang-yau.toml") + " " + arguments, scratch_);
   }
@@ -42,7 +36,7 @@ class OutputFailure : public ::testing::Test {
     fs::create_directories(dir);
     fs::create_symlink("/dev/full", dir / (file + ".partial"));
   }
-  static bool one_line(const std::string& text) { return std::count(text.begin(), text.end(), '\n') == 1; }
+  static bool one_line(const std::string& text) { return testing::line_count(text) == 1; }
 
   fs::path scratch_;
 };
@@ -50,7 +44,7 @@ class OutputFailure : public ::testing::Test {
 TEST_F(OutputFailure, AFullDiskStopsTheRunWithNothingThatLooksComplete) {
   const fs::path out = scratch_ / "run";
   fill_disk_under(out, "history.csv");
-  std::ofstream(out / "summary.json") << "{}\n";  // an earlier run's
+  testing::write_text(out / "summary.json", "{}\n");  // an earlier run's
   const auto outcome = run("run", "--quiet --out " + out.string());
   EXPECT_EQ(outcome.exit_code, kOutputFailure);
   EXPECT_TRUE(one_line(outcome.err)) << outcome.err;
@@ -74,7 +68,7 @@ TEST_F(OutputFailure, AFullDiskWhileWritingTheSummaryLeavesNone) {
 
 TEST_F(OutputFailure, AnOutputFolderThatCannotBeMadeIsNamed) {
   const fs::path file = scratch_ / "a-file";
-  std::ofstream(file) << "not a folder\n";
+  testing::write_text(file, "not a folder\n");
   const fs::path out = file / "run";
   for (const std::string command : {"run --quiet", "modes", "irregularity --no-plot"}) {
     // The Jiao-Xin scenario for the irregularity: Yang & Yau's track is smooth.

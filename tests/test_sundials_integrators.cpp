@@ -23,15 +23,15 @@ namespace {
 
 using monovbi::testing::TwoMassChain;
 
-struct History {
+struct StateHistory {
   std::vector<double> t;
   std::vector<Vector> u, v;
 };
 
-History integrate(const IntegratorOptions& options, SecondOrderSystem& system,
-                  const Vector& u0, const Vector& v0, const std::vector<double>& times,
-                  SolverCounters* counters = nullptr) {
-  History history;
+StateHistory integrate(const IntegratorOptions& options, SecondOrderSystem& system,
+                       const Vector& u0, const Vector& v0, const std::vector<double>& times,
+                       SolverCounters* counters = nullptr) {
+  StateHistory history;
   const SolverCounters done = make_integrator(options)->integrate(
       system, u0, v0, times, [&](double t, const Vector& u, const Vector& v, const Vector&) {
         history.t.push_back(t);
@@ -72,7 +72,7 @@ Vector chain_u0() { return Eigen::Vector2d(0.01, -0.005); }
 Vector chain_v0() { return Eigen::Vector2d(0.0, 0.1); }
 
 /// TwoMassChain's exact displacements at the history's times.
-std::vector<Vector> exact_chain_displacements(const TwoMassChain& chain, const History& history) {
+std::vector<Vector> exact_chain_displacements(const TwoMassChain& chain, const StateHistory& history) {
   std::vector<Vector> exact;
   for (double t : history.t) {
     Eigen::Vector2d u, v;
@@ -92,7 +92,7 @@ TEST_P(SundialsIntegrator, ErrorFallsAsToleranceTightens) {
   const std::vector<double> times = uniform_times(2.0, 200);
   std::vector<double> errors;
   for (double rtol : {1e-3, 1e-5, 1e-7, 1e-9}) {
-    const History history =
+    const StateHistory history =
         integrate(adaptive(GetParam(), rtol), chain, chain_u0(), chain_v0(), times);
     errors.push_back(relative_difference(history.u, exact_chain_displacements(chain, history)));
     std::printf("%s rtol %.0e: max relative error in u %.3e\n", GetParam().c_str(), rtol,
@@ -219,7 +219,7 @@ TEST(ArkodeTrapezoid, EqualsTheTrapezoidalRuleAtAFixedStep) {
   options.name = "arkode";
   options.table = "trapezoid";
   options.fixed_step = h;
-  const History history =
+  const StateHistory history =
       integrate(options, chain, chain_u0(), chain_v0(), uniform_times(2.0, 128));
   const std::vector<Eigen::VectorXd> expected =
       trapezoidal_rule(chain, chain_u0(), chain_v0(), h, 2048, 16);
@@ -400,9 +400,9 @@ TEST(PatternChange, AtABreakpointBothIntegratorsMatchTheExactSolution) {
     SCOPED_TRACE(intervals);
     const std::vector<double> times = uniform_times(2.0, intervals);
     SolverCounters ida_counters, arkode_counters;
-    const History ida =
+    const StateHistory ida =
         integrate(tight("ida"), chain, switching_u0(), switching_v0(), times, &ida_counters);
-    const History arkode =
+    const StateHistory arkode =
         integrate(tight("arkode"), chain, switching_u0(), switching_v0(), times, &arkode_counters);
     std::vector<Vector> exact;
     for (double t : times) {
@@ -434,9 +434,9 @@ TEST(PatternChange, BetweenBreakpointsTheIntegratorsAgree) {
   SwitchingChain chain(SwitchingChain::Mode::smooth);
   const std::vector<double> times = uniform_times(2.0, 200);
   SolverCounters ida_counters, arkode_counters;
-  const History ida =
+  const StateHistory ida =
       integrate(tight("ida"), chain, switching_u0(), switching_v0(), times, &ida_counters);
-  const History arkode =
+  const StateHistory arkode =
       integrate(tight("arkode"), chain, switching_u0(), switching_v0(), times, &arkode_counters);
   const double difference = relative_difference(ida.u, arkode.u);
   std::printf("smooth hand-over: ida vs arkode %.3e; analyses %ld and %ld\n", difference,
@@ -568,8 +568,8 @@ TEST_P(SecondOrderNewtonRuns, SameHistoryAsTheFirstOrderSolve) {
   const std::vector<double> times = uniform_times(2.0, 200);
   SolverCounters schur, full;
   const IntegratorOptions options = adaptive(GetParam(), 1e-8);
-  const History reduced = integrate(with_linear_solver(options, "schur"), chain, chain_u0(), chain_v0(), times, &schur);
-  const History reference = integrate(with_linear_solver(options, "full"), chain, chain_u0(), chain_v0(), times, &full);
+  const StateHistory reduced = integrate(with_linear_solver(options, "schur"), chain, chain_u0(), chain_v0(), times, &schur);
+  const StateHistory reference = integrate(with_linear_solver(options, "full"), chain, chain_u0(), chain_v0(), times, &full);
   const double difference = relative_difference(reduced.u, reference.u);
   const std::vector<Vector> exact = exact_chain_displacements(chain, reference);
   const double error_schur = relative_difference(reduced.u, exact), error_full = relative_difference(reference.u, exact);
@@ -590,8 +590,8 @@ TEST_P(SecondOrderNewtonRuns, AnalysesOncePerPatternAcrossRestarts) {
   SwitchingChain chain(SwitchingChain::Mode::jump);
   const std::vector<double> times = uniform_times(2.0, 200);
   SolverCounters schur, full;
-  const History reduced = integrate(with_linear_solver(tight(GetParam()), "schur"), chain, switching_u0(), switching_v0(), times, &schur);
-  const History reference = integrate(with_linear_solver(tight(GetParam()), "full"), chain, switching_u0(), switching_v0(), times, &full);
+  const StateHistory reduced = integrate(with_linear_solver(tight(GetParam()), "schur"), chain, switching_u0(), switching_v0(), times, &schur);
+  const StateHistory reference = integrate(with_linear_solver(tight(GetParam()), "full"), chain, switching_u0(), switching_v0(), times, &full);
   std::vector<Vector> exact;
   for (double t : times) {
     Vector u, v;

@@ -138,6 +138,10 @@ std::string readable_bytes(double bytes) {
   return fmt::format("{:.3g} kiB", bytes / 1024.0);
 }
 
+void fail_at(const std::filesystem::path& file, int line, const std::string& message) {
+  throw ScenarioError(fmt::format("{}:{}: {}", file.string(), line, message));
+}
+
 void check_file_size(const std::filesystem::path& file, const char* what) {
   std::error_code error;
   const auto size = std::filesystem::file_size(file, error);

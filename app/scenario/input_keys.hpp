@@ -70,6 +70,9 @@ std::string readable_bytes(double bytes);
 /// numbers take about as much memory again as its text.
 inline constexpr double kMaxMeasuredFileBytes = 512.0 * (1 << 20);
 
+/// Throws ScenarioError "FILE:LINE: message": a CSV reader's error at a line of its file.
+[[noreturn]] void fail_at(const std::filesystem::path& file, int line, const std::string& message);
+
 /// Throws ScenarioError when `file` is larger than kMaxMeasuredFileBytes; `what` names it
 /// ("measured file").
 void check_file_size(const std::filesystem::path& file, const char* what);

@@ -19,10 +19,6 @@ namespace monovbi {
 
 namespace {
 
-[[noreturn]] void fail_at(const std::filesystem::path& file, int line, const std::string& message) {
-  throw ScenarioError(fmt::format("{}:{}: {}", file.string(), line, message));
-}
-
 /// "# key = value" → (key, value); other comments → nullopt.
 std::optional<std::pair<std::string, std::string>> meta_line(const std::string& line) {
   const auto eq = line.find('=');

@@ -17,10 +17,6 @@ namespace monovbi {
 
 namespace {
 
-[[noreturn]] void fail_at(const std::filesystem::path& file, int line, const std::string& message) {
-  throw ScenarioError(fmt::format("{}:{}: {}", file.string(), line, message));
-}
-
 double number_at(const std::filesystem::path& file, int line, const std::string& what, const std::string& field) {
   const auto value = csv::finite_number(field);
   if (!value) fail_at(file, line, fmt::format("{}: '{}' is not a finite number", what, field));

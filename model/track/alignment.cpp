@@ -23,9 +23,9 @@ constexpr double max_knot_spacing = 10.0;  // m
 constexpr double max_knot_turn = 0.1;      // rad
 
 // Gauss–Legendre nodes and weights on [−1, 1], 4 points.
-constexpr std::array<double, 4> gl_node{-0.8611363115940526, -0.3399810435848563,
+constexpr std::array<double, 4> gauss4_node{-0.8611363115940526, -0.3399810435848563,
                                         0.3399810435848563, 0.8611363115940526};
-constexpr std::array<double, 4> gl_weight{0.3478548451374538, 0.6521451548625461,
+constexpr std::array<double, 4> gauss4_weight{0.3478548451374538, 0.6521451548625461,
                                           0.6521451548625461, 0.3478548451374538};
 
 const char* name_of(SegmentKind kind) {
@@ -129,11 +129,11 @@ struct LocalStep {
 };
 inline LocalStep clothoid_step(double v, double curvature, double curvature_rate) {
   double sum_cos = 0.0, sum_sin = 0.0;
-  for (std::size_t j = 0; j < gl_node.size(); ++j) {
-    const double w = 0.5 * v * (1.0 + gl_node[j]);
+  for (std::size_t j = 0; j < gauss4_node.size(); ++j) {
+    const double w = 0.5 * v * (1.0 + gauss4_node[j]);
     const double phi = -w * (curvature + 0.5 * curvature_rate * w);
-    sum_cos += gl_weight[j] * std::cos(phi);
-    sum_sin += gl_weight[j] * std::sin(phi);
+    sum_cos += gauss4_weight[j] * std::cos(phi);
+    sum_sin += gauss4_weight[j] * std::sin(phi);
   }
   return {0.5 * v * sum_cos, 0.5 * v * sum_sin};
 }

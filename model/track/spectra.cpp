@@ -16,7 +16,6 @@
 namespace monovbi {
 namespace {
 
-constexpr double two_pi = 2.0 * std::numbers::pi;
 constexpr double cm2 = 1e-4;  // m² per cm²
 
 // Hamid & Yang (1981): A_v, A_a in cm²·rad/m; Ω_c = 0.8245 rad/m for
@@ -28,11 +27,10 @@ constexpr std::array<std::array<double, 2>, 6> fra_roughness_cm2{
 constexpr double stand_in_psd_factor = 0.25;
 
 // 8-point Gauss–Legendre on [−1, 1]: nodes (positive half) and weights.
-constexpr std::array<double, 4> gl_node{0.1834346424956498, 0.5255324099163290, 0.7966664774136267, 0.9602898564975363};
-constexpr std::array<double, 4> gl_weight{0.3626837833783620, 0.3137066458778873, 0.2223810344533745,
+constexpr std::array<double, 4> gauss8_half_node{0.1834346424956498, 0.5255324099163290, 0.7966664774136267, 0.9602898564975363};
+constexpr std::array<double, 4> gauss8_half_weight{0.3626837833783620, 0.3137066458778873, 0.2223810344533745,
                                           0.1012285362903763};
 
-bool positive_finite(double v) { return std::isfinite(v) && v > 0.0; }
 
 // ∫ S₀(Ω/Ω₀)^p dΩ over [a, b] inside one power-law segment, stable for p near −1.
 double power_law_integral(double s0, double omega0, double p, double a, double b) {
@@ -72,10 +70,10 @@ Iso8608Spectrum Iso8608Spectrum::of_class(char letter) {
 }
 
 // S(Ω) = G_d(n₀)(n/n₀)^−2 /(2π) with n = Ω/2π, i.e. 2π n₀² G_d(n₀)/Ω².
-double Iso8608Spectrum::density(double omega) const { return two_pi * n0 * n0 * g_n0 / (omega * omega); }
+double Iso8608Spectrum::density(double omega) const { return kTwoPi * n0 * n0 * g_n0 / (omega * omega); }
 
 double Iso8608Spectrum::variance(double omega_min, double omega_max) const {
-  return two_pi * n0 * n0 * g_n0 * (1.0 / omega_min - 1.0 / omega_max);
+  return kTwoPi * n0 * n0 * g_n0 * (1.0 / omega_min - 1.0 / omega_max);
 }
 
 RationalSpectrum RationalSpectrum::make(double alpha, double beta, double n) {
@@ -96,10 +94,10 @@ double RationalSpectrum::variance(double omega_min, double omega_max) const {
   double sum = 0.0;
   for (int p = 0; p < panels; ++p) {
     const double centre = u0 + (p + 0.5) * width;
-    for (std::size_t i = 0; i < gl_node.size(); ++i)
+    for (std::size_t i = 0; i < gauss8_half_node.size(); ++i)
       for (double sign : {-1.0, 1.0}) {
-        const double w = std::exp(centre + sign * gl_node[i] * 0.5 * width);
-        sum += gl_weight[i] * density(w) * w;
+        const double w = std::exp(centre + sign * gauss8_half_node[i] * 0.5 * width);
+        sum += gauss8_half_weight[i] * density(w) * w;
       }
   }
   return sum * 0.5 * width;
@@ -207,7 +205,7 @@ double Spectrum::variance(double omega_min, double omega_max) const {
 }
 
 double Spectrum::rms(double wavelength_min, double wavelength_max) const {
-  return std::sqrt(variance(two_pi / wavelength_max, two_pi / wavelength_min));
+  return std::sqrt(variance(kTwoPi / wavelength_max, kTwoPi / wavelength_min));
 }
 
 bool Spectrum::is_zero() const {

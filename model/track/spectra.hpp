@@ -2,7 +2,9 @@
 // Track irregularity spectra: the one-sided PSDs S(Ω) of the surfaces' deviations, in the
 // conventions of model/track/irregularity.hpp.
 
+#include <cmath>
 #include <filesystem>
+#include <numbers>
 #include <string>
 #include <string_view>
 #include <variant>
@@ -11,6 +13,12 @@
 #include "model/track/profile.hpp"
 
 namespace monovbi {
+
+/// 2π: a wavelength λ (m) is the circular wavenumber Ω = 2π/λ (rad/m).
+inline constexpr double kTwoPi = 2.0 * std::numbers::pi;
+
+/// A value a spectrum or a sampling can use as a length, a wavenumber or a density: > 0 and finite.
+[[nodiscard]] inline bool positive_finite(double v) { return std::isfinite(v) && v > 0.0; }
 
 /// FRA (US Federal Railroad Administration) profile or alignment spectrum,
 /// S(Ω) = k·A·Ω_c² / (Ω²(Ω² + Ω_c²)) with k = 0.25.

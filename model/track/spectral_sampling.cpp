@@ -13,16 +13,12 @@
 namespace monovbi {
 namespace {
 
-constexpr double two_pi = 2.0 * std::numbers::pi;
-
 std::uint64_t splitmix64(std::uint64_t z) {
   z += 0x9E3779B97F4A7C15ULL;
   z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
   z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
   return z ^ (z >> 31);
 }
-
-bool positive_finite(double v) { return std::isfinite(v) && v > 0.0; }
 
 }  // namespace
 
@@ -48,12 +44,12 @@ void SamplingSpec::validate() const {
         fmt::format("the station range ({} m) is longer than the sample's period ({} m): with midpoint frequencies "
                     "the profile would repeat; raise components to at least {}",
                     x_end - x_start, period(),
-                    static_cast<long long>(std::ceil((x_end - x_start) * (omega_max() - omega_min()) / two_pi))));
+                    static_cast<long long>(std::ceil((x_end - x_start) * (omega_max() - omega_min()) / kTwoPi))));
 }
 
-double SamplingSpec::omega_min() const { return two_pi / wavelength_max; }
-double SamplingSpec::omega_max() const { return two_pi / wavelength_min; }
-double SamplingSpec::period() const { return two_pi * components / (omega_max() - omega_min()); }
+double SamplingSpec::omega_min() const { return kTwoPi / wavelength_max; }
+double SamplingSpec::omega_max() const { return kTwoPi / wavelength_min; }
+double SamplingSpec::period() const { return kTwoPi * components / (omega_max() - omega_min()); }
 
 std::uint64_t stream_seed(std::uint64_t seed, std::uint64_t stream) { return splitmix64(splitmix64(seed) ^ stream); }
 
@@ -62,7 +58,7 @@ double unit_interval(std::uint64_t raw) { return static_cast<double>(raw >> 11) 
 std::vector<double> random_phases(std::uint64_t seed, std::uint64_t stream, int count) {
   std::mt19937_64 engine(stream_seed(seed, stream));
   std::vector<double> phases(static_cast<std::size_t>(std::max(count, 0)));
-  for (double& phase : phases) phase = two_pi * unit_interval(engine());
+  for (double& phase : phases) phase = kTwoPi * unit_interval(engine());
   return phases;
 }
 
