@@ -35,6 +35,10 @@ SparseMatrix diagonal_matrix(const Vector& d) {
   return m;
 }
 
+/// The girder axis' lateral displacement: its slope is the rotation about the surface
+/// normal that a rolling tyre's aligning torque works on.
+constexpr SectionPoint kAxisLateral{0.0, 0.0, 1.0, 0.0};
+
 SparseMatrix sized(const SparseMatrix& m, Index n) {
   if (m.rows() == n && m.cols() == n) return m;
   SparseMatrix empty(n, n);
@@ -54,41 +58,27 @@ CoupledSystem::CoupledSystem(std::shared_ptr<const Bridge> bridge, VehicleModel 
   if (reduced_ && &reduced_->bridge() != bridge_.get())
     throw std::invalid_argument("the reduced bridge is a reduction of another bridge");
   bridge_unknowns_ = reduced_ ? reduced_->unknowns() : bridge_->unknowns();
+  assemble_structure();
+  place_contacts();  // before the vehicle's coupling: the laws read the contacts' modes
+  place_rolling_patches();
+  find_longitudinal_contacts();
+  assemble_vehicle_coupling();
+  list_coupled_vehicle_unknowns();
+  const Index nb = bridge_unknowns_, nv = vehicle_.unknowns();
+  subsystems_.push_back({"bridge", 0, nb});  // kBridgePart
+  if (nv > 0) subsystems_.push_back({"vehicles", nb, nb + nv});  // kVehiclesPart
+}
+
+void CoupledSystem::assemble_structure() {
   const Index nb = bridge_unknowns_, nv = vehicle_.unknowns();
   mass_.resize(nb + nv);
   mass_ << (reduced_ ? reduced_->mass() : bridge_->mass()), vehicle_.mass;
   mass_matrix_ = diagonal_matrix(mass_);
   stiffness_ = block_diagonal(reduced_ ? reduced_->stiffness() : bridge_->stiffness(), sized(vehicle_.stiffness, nv));
   damping_ = block_diagonal(reduced_ ? reduced_->damping() : bridge_->damping(), sized(vehicle_.damping, nv));
+}
 
-  // The contacts' springs seen from the vehicle alone (the bridge held still): constant,
-  // the vehicle's part of the staggered scheme's subsystem tangent.
-  std::vector<Triplet> k_triplets, c_triplets;
-  for (const ContactPoint& contact : vehicle_.contacts)
-    for (auto [i, wi] : contact.vehicle_weights)
-      for (auto [j, wj] : contact.vehicle_weights) {
-        k_triplets.emplace_back(i, j, contact.stiffness * wi * wj);
-        c_triplets.emplace_back(i, j, contact.damping * wi * wj);
-      }
-  // The rolling tyres' slip seen from the vehicle alone: R_veh ∂α/∂(u, v)_veh (the bridge
-  // rows drop out when the bridge is held still), at the law's top speed: a constant
-  // approximation, as the structural blocks are.
-  const auto [gain, slip_speed] = slip_fade(vehicle_.motion.max_speed());
-  if (vehicle_.motion.max_speed() > 0.0)
-    for (const RollingTyre& tyre : vehicle_.rolling_tyres) {
-      std::vector<std::pair<Index, double>> reaction;  // coefficient of α in the residual
-      for (auto [i, w] : tyre.lateral_weights) reaction.push_back({i, tyre.cornering_stiffness * w});
-      reaction.push_back({tyre.heading, -tyre.aligning_stiffness});
-      for (auto [i, Ri] : reaction) {
-        for (auto [j, wj] : tyre.lateral_weights) c_triplets.emplace_back(i, j, Ri * wj / slip_speed * gain);
-        k_triplets.emplace_back(i, tyre.heading, -Ri * gain);
-      }
-    }
-  vehicle_contact_stiffness_.resize(nv, nv);
-  vehicle_contact_stiffness_.setFromTriplets(k_triplets.begin(), k_triplets.end());
-  vehicle_contact_damping_.resize(nv, nv);
-  vehicle_contact_damping_.setFromTriplets(c_triplets.begin(), c_triplets.end());
-
+void CoupledSystem::place_contacts() {
   using Kind = ContactSurface::Kind;
   for (const ContactPoint& contact : vehicle_.contacts) {
     const ContactSurface& surface = contact.surface;
@@ -101,11 +91,18 @@ CoupledSystem::CoupledSystem(std::shared_ptr<const Bridge> bridge, VehicleModel 
   lifted_.assign(vehicle_.contacts.size(), 0);
   for (std::size_t k = 0; k < vehicle_.contacts.size(); ++k)
     if (vehicle_.contacts[k].unilateral && is_stiff(k)) unilateral_.push_back(k);
+}
+
+void CoupledSystem::place_rolling_patches() {
   for (const RollingTyre& tyre : vehicle_.rolling_tyres) {
     const ContactSurface& surface = vehicle_.contacts.at(tyre.contact).surface;
-    if (surface.kind != Kind::running) throw std::invalid_argument(tyre.name + ": a rolling tyre must run on the running surface");
+    if (surface.kind != ContactSurface::Kind::running)
+      throw std::invalid_argument(tyre.name + ": a rolling tyre must run on the running surface");
     rolling_patches_.push_back({surface.across, bridge_->running_surface().offset_z, 1.0, 0.0});
   }
+}
+
+void CoupledSystem::find_longitudinal_contacts() {
   const auto& knots = vehicle_.motion.knots();
   changes_speed_ = std::any_of(knots.begin(), knots.end(), [](const MotionLaw::Knot& k) { return k.a != 0.0 || k.j != 0.0; });
   for (std::size_t k = 0; k < vehicle_.contacts.size(); ++k) {
@@ -114,7 +111,42 @@ CoupledSystem::CoupledSystem(std::shared_ptr<const Bridge> bridge, VehicleModel 
     longitudinal_contacts_.push_back(k);
     longitudinal_points_.push_back({p.offset_y, p.offset_z, 0.0, 0.0, 1.0});
   }
-  coupled_index_.assign(static_cast<std::size_t>(nv), -1);
+}
+
+void CoupledSystem::assemble_vehicle_coupling() {
+  // The contacts' springs seen from the vehicle alone (the bridge held still): constant,
+  // the vehicle's part of the staggered scheme's subsystem tangent.
+  const Index nv = vehicle_.unknowns(), v0 = vehicle_begin();
+  std::vector<Triplet> k_triplets, c_triplets;
+  for (std::size_t k = 0; k < vehicle_.contacts.size(); ++k) {
+    const RadialLaw law = radial_law(k);
+    for (auto [i, wi] : vehicle_.contacts[k].vehicle_weights)
+      for (auto [j, wj] : vehicle_.contacts[k].vehicle_weights) {
+        k_triplets.emplace_back(i, j, law.stiffness * wi * wj);
+        c_triplets.emplace_back(i, j, law.damping * wi * wj);
+      }
+  }
+  // The rolling tyres' slip seen from the vehicle alone: R_veh ∂α/∂(u, v)_veh (the bridge
+  // rows drop out when the bridge is held still), at the law's top speed: a constant
+  // approximation, as the structural blocks are.
+  const auto [gain, slip_speed] = slip_fade(vehicle_.motion.max_speed());
+  if (vehicle_.motion.max_speed() > 0.0)
+    for (std::size_t j = 0; j < vehicle_.rolling_tyres.size(); ++j) {
+      const Index heading = vehicle_.rolling_tyres[j].heading;
+      for_each_slip_reaction(j, RollingRows{}, [&](Index i, double R) {
+        for_each_slip_rate(j, RollingRows{}, gain, slip_speed,
+                           [&](Index k, double rate) { c_triplets.emplace_back(i - v0, k - v0, R * rate); });
+        k_triplets.emplace_back(i - v0, heading, -R * gain);
+      });
+    }
+  vehicle_contact_stiffness_.resize(nv, nv);
+  vehicle_contact_stiffness_.setFromTriplets(k_triplets.begin(), k_triplets.end());
+  vehicle_contact_damping_.resize(nv, nv);
+  vehicle_contact_damping_.setFromTriplets(c_triplets.begin(), c_triplets.end());
+}
+
+void CoupledSystem::list_coupled_vehicle_unknowns() {
+  coupled_index_.assign(static_cast<std::size_t>(vehicle_.unknowns()), -1);
   const auto couple = [this](Index i) {
     if (coupled_index_[static_cast<std::size_t>(i)] >= 0) return;
     coupled_index_[static_cast<std::size_t>(i)] = static_cast<int>(coupled_vehicle_unknowns_.size());
@@ -126,8 +158,6 @@ CoupledSystem::CoupledSystem(std::shared_ptr<const Bridge> bridge, VehicleModel 
     for (auto [i, w] : tyre.lateral_weights) couple(i);
     couple(tyre.heading);
   }
-  subsystems_.push_back({"bridge", 0, nb});  // kBridgePart
-  if (nv > 0) subsystems_.push_back({"vehicles", nb, nb + nv});  // kVehiclesPart
 }
 
 void CoupledSystem::surface_row(double s, const SectionPoint& point, SurfaceRow& row) const {
@@ -149,20 +179,23 @@ void CoupledSystem::surface_row(double s, const SectionPoint& point, SurfaceRow&
   reduced_->surface_row(fields[f], point, row);
 }
 
+SectionPoint CoupledSystem::contact_point(std::size_t k, double s) const {
+  if (vehicle_.contacts[k].surface.kind == ContactSurface::Kind::axis_vertical)
+    return bridge_->axis_point(s, AxisDirection::vertical);
+  return section_points_[k];
+}
+
 void CoupledSystem::contact_row(std::size_t k, double t, SurfaceRow& row) const {
-  using Kind = ContactSurface::Kind;
   if (rigid_bridge_) return row.clear();
   const double s = station(k, t);
-  if (vehicle_.contacts[k].surface.kind == Kind::axis_vertical)
-    return surface_row(s, bridge_->axis_point(s, AxisDirection::vertical), row);
-  surface_row(s, section_points_[k], row);
+  surface_row(s, contact_point(k, s), row);
 }
 
 void CoupledSystem::rolling_rows(std::size_t j, double t, RollingRows& rows) const {
   if (rigid_bridge_) return rows.patch.clear(), rows.axis.clear();
   const double s = station(vehicle_.rolling_tyres[j].contact, t);
   surface_row(s, rolling_patches_[j], rows.patch);
-  surface_row(s, SectionPoint{0.0, 0.0, 1.0, 0.0}, rows.axis);
+  surface_row(s, kAxisLateral, rows.axis);
 }
 
 const CoupledSystem::Kinematics& CoupledSystem::kinematics(double t) const {
@@ -216,26 +249,29 @@ std::pair<double, double> CoupledSystem::slip_fade(double v) {
   return {v / kSlipFadeSpeed, kSlipFadeSpeed};
 }
 
+CoupledSystem::SlipLaw CoupledSystem::slip_law(std::size_t j) const {
+  const RollingTyre& tyre = vehicle_.rolling_tyres[j];
+  return {tyre.cornering_stiffness, tyre.aligning_stiffness, !lifted(tyre.contact)};
+}
+
 template <class Visit>
 void CoupledSystem::for_each_slip_reaction(std::size_t j, const RollingRows& rows, Visit&& visit) const {
   // r −= f: the vehicle feels F = −K_α·α along its patch's lateral weights and M = K'_α·α on
   // its heading; the beam the opposite at the patch, and −M on its axis' rotation.
   const RollingTyre& tyre = vehicle_.rolling_tyres[j];
+  const SlipLaw law = slip_law(j);
   const Index v0 = vehicle_begin();
-  for (auto [i, w] : tyre.lateral_weights) visit(v0 + i, tyre.cornering_stiffness * w);
-  visit(v0 + tyre.heading, -tyre.aligning_stiffness);
-  for (std::size_t m = 0; m < rows.patch.size(); ++m)
-    visit(rows.patch.unknown[m], -tyre.cornering_stiffness * rows.patch.value[m]);
-  for (std::size_t m = 0; m < rows.axis.size(); ++m)
-    visit(rows.axis.unknown[m], tyre.aligning_stiffness * rows.axis.slope[m]);
+  for (auto [i, w] : tyre.lateral_weights) visit(v0 + i, law.cornering * w);
+  visit(v0 + tyre.heading, -law.aligning);
+  for (std::size_t m = 0; m < rows.patch.size(); ++m) visit(rows.patch.unknown[m], -law.cornering * rows.patch.value[m]);
+  for (std::size_t m = 0; m < rows.axis.size(); ++m) visit(rows.axis.unknown[m], law.aligning * rows.axis.slope[m]);
 }
 
 template <class Visit>
-void CoupledSystem::for_each_slip_rate(std::size_t j, const Kinematics& now, Visit&& visit) const {
+void CoupledSystem::for_each_slip_rate(std::size_t j, const RollingRows& rows, double gain, double speed,
+                                       Visit&& visit) const {
   const RollingTyre& tyre = vehicle_.rolling_tyres[j];
-  const RollingRows& rows = now.rolling[j];
   const Index v0 = vehicle_begin();
-  const double gain = now.slip_gain, speed = now.slip_speed;
   for (auto [i, w] : tyre.lateral_weights) visit(v0 + i, w / speed * gain);
   for (std::size_t m = 0; m < rows.patch.size(); ++m) visit(rows.patch.unknown[m], -rows.patch.value[m] / speed * gain);
 }
@@ -304,16 +340,24 @@ void CoupledSystem::add_curve_loads(double t, Vector& f, Index first, double sca
     for (auto [i, coefficient] : vehicle_.tangential_loads) f[first + i] += scale * now.acceleration * coefficient;
 }
 
-double CoupledSystem::dynamic_force(std::size_t k, const Kinematics& now, const Vector& u, const Vector& v) const {
-  if (lifted(k)) return -vehicle_.contacts[k].preload;  // it carries nothing: F = 0
-  return spring_force(k, now, u, v);
+CoupledSystem::RadialLaw CoupledSystem::radial_law(std::size_t k) const {
+  const ContactPoint& contact = vehicle_.contacts[k];
+  return {contact.preload, contact.stiffness, contact.damping, lifted(k)};
+}
+
+CoupledSystem::RadialForce CoupledSystem::radial_force(std::size_t k, const Kinematics& now, const Vector& u,
+                                                       const Vector& v) const {
+  const RadialLaw law = radial_law(k);
+  const double dynamic = law.lifted ? -law.preload : spring_force(k, law, now, u, v);  // lifted: F = 0
+  return {law.preload + dynamic, dynamic};
 }
 
 void CoupledSystem::switching_functions(double t, const Vector& u, const Vector& v, std::span<double> g) const {
   const Kinematics& now = kinematics(t);
   for (std::size_t m = 0; m < unilateral_.size(); ++m) {
     const std::size_t k = unilateral_[m];
-    g[m] = vehicle_.contacts[k].preload + spring_force(k, now, u, v);
+    const RadialLaw law = radial_law(k);
+    g[m] = law.preload + spring_force(k, law, now, u, v);
   }
 }
 
@@ -327,19 +371,25 @@ bool CoupledSystem::set_modes(std::span<const int> direction) {
   return changed;
 }
 
-double CoupledSystem::spring_force(std::size_t k, const Kinematics& now, const Vector& u, const Vector& v) const {
-  const ContactPoint& contact = vehicle_.contacts[k];
-  if (!is_stiff(k)) return 0.0;
+std::pair<double, double> CoupledSystem::compression(std::size_t k, const Kinematics& now, const Vector& u,
+                                                     const Vector& v) const {
   const SurfaceRow& row = now.rows[k];
   const auto [offset, offset_rate] = now.offsets[k];
   double g = row.apply(u) + offset;
   double g_dot = row.apply(v) + now.speed * row.apply_slope(u) + offset_rate;  // convective term
   const Index v0 = vehicle_begin();
-  for (auto [i, w] : contact.vehicle_weights) {
+  for (auto [i, w] : vehicle_.contacts[k].vehicle_weights) {
     g -= w * u[v0 + i];
     g_dot -= w * v[v0 + i];
   }
-  return contact.stiffness * g + contact.damping * g_dot;
+  return {g, g_dot};
+}
+
+double CoupledSystem::spring_force(std::size_t k, const RadialLaw& law, const Kinematics& now, const Vector& u,
+                                   const Vector& v) const {
+  if (!law.stiff()) return 0.0;
+  const auto [g, g_dot] = compression(k, now, u, v);
+  return law.spring(g, g_dot);
 }
 
 void CoupledSystem::residual(double t, const Vector& u, const Vector& v, const Vector& a,
@@ -365,22 +415,19 @@ void CoupledSystem::add_interaction_terms(double t, const Vector& u, const Vecto
   const Index v0 = vehicle_begin();
   const Kinematics& now = kinematics(t);
   for (std::size_t k = 0; k < vehicle_.contacts.size(); ++k) {
-    const SurfaceRow& row = now.rows[k];
-    const double dynamic = dynamic_force(k, now, u, v);
-    const double total = vehicle_.contacts[k].preload + dynamic;
-    row.scatter(total, r);
+    const RadialForce force = radial_force(k, now, u, v);
+    now.rows[k].scatter(force.total, r);
     // The vehicle's weight balances the preload, so only the dynamic part moves it.
-    for (auto [i, w] : vehicle_.contacts[k].vehicle_weights) r[v0 + i] -= w * dynamic;
+    for (auto [i, w] : vehicle_.contacts[k].vehicle_weights) r[v0 + i] -= w * force.dynamic;
   }
   for (std::size_t j = 0; j < vehicle_.rolling_tyres.size(); ++j) {
-    if (!grips(j)) continue;  // at rest, or lifted off: no load, no grip
+    if (!slip_law(j).grips) continue;  // at rest, or lifted off: no load, no grip
     const double alpha = slip_angle(j, now, u, v);
     for_each_slip_reaction(j, now.rolling[j], [&](Index i, double R) { r[i] += R * alpha; });
   }
   // The surface pushes each tyre with m·a along the track; the girder takes −m·a (r = … − f).
   if (now.acceleration != 0.0)
-    for (std::size_t m = 0; m < now.longitudinal.size(); ++m)
-      now.longitudinal[m].scatter(vehicle_.contacts[longitudinal_contacts_[m]].longitudinal_mass * now.acceleration, r);
+    for (std::size_t m = 0; m < now.longitudinal.size(); ++m) now.longitudinal[m].scatter(longitudinal_force(m, now), r);
   add_curve_loads(t, r, v0, -1.0);  // r = … − f: in place, no allocation in the residual
 }
 
@@ -392,23 +439,18 @@ void CoupledSystem::girder_loads(double t, const Vector& u, const Vector& v, std
   const Kinematics& now = kinematics(t);
   for (std::size_t k = 0; k < vehicle_.contacts.size(); ++k) {
     const double s = station(k, t);
-    const SectionPoint point = vehicle_.contacts[k].surface.kind == ContactSurface::Kind::axis_vertical
-                                   ? bridge_->axis_point(s, AxisDirection::vertical)
-                                   : section_points_[k];
-    loads.push_back({s, point, -(vehicle_.contacts[k].preload + dynamic_force(k, now, u, v)), 0.0});
+    loads.push_back({s, contact_point(k, s), -radial_force(k, now, u, v).total, 0.0});
   }
   for (std::size_t j = 0; j < vehicle_.rolling_tyres.size(); ++j) {
-    if (!grips(j)) continue;
-    const RollingTyre& tyre = vehicle_.rolling_tyres[j];
-    const double alpha = slip_angle(j, now, u, v), s = station(tyre.contact, t);
-    loads.push_back({s, rolling_patches_[j], tyre.cornering_stiffness * alpha, 0.0});
-    loads.push_back({s, SectionPoint{0.0, 0.0, 1.0, 0.0}, 0.0, -tyre.aligning_stiffness * alpha});
+    const SlipLaw law = slip_law(j);
+    if (!law.grips) continue;
+    const double alpha = slip_angle(j, now, u, v), s = station(vehicle_.rolling_tyres[j].contact, t);
+    loads.push_back({s, rolling_patches_[j], law.cornering * alpha, 0.0});
+    loads.push_back({s, kAxisLateral, 0.0, -law.aligning * alpha});
   }
   if (now.acceleration != 0.0)
-    for (std::size_t m = 0; m < longitudinal_contacts_.size(); ++m) {
-      const std::size_t k = longitudinal_contacts_[m];
-      loads.push_back({station(k, t), longitudinal_points_[m], -vehicle_.contacts[k].longitudinal_mass * now.acceleration, 0.0});
-    }
+    for (std::size_t m = 0; m < longitudinal_contacts_.size(); ++m)
+      loads.push_back({station(longitudinal_contacts_[m], t), longitudinal_points_[m], -longitudinal_force(m, now), 0.0});
 }
 
 void CoupledSystem::generate_coupling_terms(double t) const {
@@ -423,29 +465,29 @@ void CoupledSystem::generate_coupling_terms(double t) const {
   // A contact's unknowns with (L, L'): its bridge row, then its vehicle weights.
   auto& support = support_;
   for (std::size_t k = 0; k < vehicle_.contacts.size(); ++k) {
-    if (!is_active(k)) continue;
-    const ContactPoint& contact = vehicle_.contacts[k];
+    const RadialLaw law = radial_law(k);
+    if (!law.active()) continue;
     const SurfaceRow& row = now.rows[k];
     support.clear();
     for (std::size_t j = 0; j < row.size(); ++j) support.push_back({row.unknown[j], {row.value[j], row.slope[j]}});
-    for (auto [i, w] : contact.vehicle_weights) support.push_back({v0 + i, {-w, 0.0}});
+    for (auto [i, w] : vehicle_.contacts[k].vehicle_weights) support.push_back({v0 + i, {-w, 0.0}});
     const std::size_t count = support.size();
     for (std::size_t a = 0; a < count; ++a) {
       const auto [i, Li] = support[a];
       for (std::size_t b = 0; b < count; ++b) {
         const auto [j, Lj] = support[b];
-        terms.push_back({i, j,
-                         Li.first * (contact.stiffness * Lj.first + contact.damping * now.speed * Lj.second),
-                         Li.first * contact.damping * Lj.first});
+        terms.push_back({i, j, Li.first * (law.stiffness * Lj.first + law.damping * now.speed * Lj.second),
+                         Li.first * law.damping * Lj.first});
       }
     }
   }
   for (std::size_t j = 0; j < vehicle_.rolling_tyres.size(); ++j) {
-    if (!grips(j)) continue;
+    if (!slip_law(j).grips) continue;
     const RollingRows& rows = now.rolling[j];
     const Index heading = v0 + vehicle_.rolling_tyres[j].heading;
     for_each_slip_reaction(j, rows, [&](Index i, double R) {
-      for_each_slip_rate(j, now, [&](Index k, double rate) { terms.push_back({i, k, 0.0, R * rate}); });
+      for_each_slip_rate(j, rows, now.slip_gain, now.slip_speed,
+                         [&](Index k, double rate) { terms.push_back({i, k, 0.0, R * rate}); });
       terms.push_back({i, heading, -R * now.slip_gain, 0.0});
     });
   }
@@ -478,9 +520,10 @@ void CoupledSystem::generate_reduced_coupling_terms(const Kinematics& now) const
   const auto place = [this, v0](Index i) { return coupled_index_[static_cast<std::size_t>(i - v0)]; };
   Index r = 0;
   for (std::size_t k = 0; k < vehicle_.contacts.size(); ++k) {
-    if (!is_active(k)) continue;
+    const RadialLaw law = radial_law(k);
+    if (!law.active()) continue;
     const ContactPoint& contact = vehicle_.contacts[k];
-    const double K = contact.stiffness, C = contact.damping;
+    const double K = law.stiffness, C = law.damping;
     const Eigen::Map<const Vector> L(now.rows[k].value.data(), m), slope(now.rows[k].slope.data(), m);
     d.left.row(r) = L.transpose();
     d.right_u.row(r) = (K * L + C * now.speed * slope).transpose();
@@ -497,7 +540,7 @@ void CoupledSystem::generate_reduced_coupling_terms(const Kinematics& now) const
   }
   std::vector<std::pair<Index, double>> reaction, rate;  // a rolling tyre's vehicle parts
   for (std::size_t j = 0; j < vehicle_.rolling_tyres.size(); ++j) {
-    if (!grips(j)) continue;
+    if (!slip_law(j).grips) continue;
     const RollingRows& rows = now.rolling[j];
     const Index heading = v0 + vehicle_.rolling_tyres[j].heading;
     reaction.clear(), rate.clear();
@@ -505,7 +548,7 @@ void CoupledSystem::generate_reduced_coupling_terms(const Kinematics& now) const
       if (i < v0) d.left(r, i) += R;
       else reaction.push_back({i, R});
     });
-    for_each_slip_rate(j, now, [&](Index i, double rho) {
+    for_each_slip_rate(j, rows, now.slip_gain, now.slip_speed, [&](Index i, double rho) {
       if (i < v0) d.right_v(r, i) += rho;
       else rate.push_back({i, rho});
     });
@@ -653,15 +696,14 @@ void CoupledSystem::interaction_forces(double t, const Vector& u, const Vector& 
   const Kinematics& now = kinematics(t);
   const std::size_t tyres = vehicle_.rolling_tyres.size();
   F.resize(static_cast<Index>(contacts + tyres + (changes_speed_ ? longitudinal_contacts_.size() : 0)));
-  for (std::size_t k = 0; k < contacts; ++k)
-    F[static_cast<Index>(k)] = vehicle_.contacts[k].preload + dynamic_force(k, now, u, v);
-  for (std::size_t j = 0; j < vehicle_.rolling_tyres.size(); ++j)
-    F[static_cast<Index>(contacts + j)] =
-        grips(j) ? vehicle_.rolling_tyres[j].cornering_stiffness * slip_angle(j, now, u, v) : 0.0;
+  for (std::size_t k = 0; k < contacts; ++k) F[static_cast<Index>(k)] = radial_force(k, now, u, v).total;
+  for (std::size_t j = 0; j < tyres; ++j) {
+    const SlipLaw law = slip_law(j);
+    F[static_cast<Index>(contacts + j)] = law.grips ? law.cornering * slip_angle(j, now, u, v) : 0.0;
+  }
   if (!changes_speed_) return;
   for (std::size_t m = 0; m < longitudinal_contacts_.size(); ++m)
-    F[static_cast<Index>(contacts + tyres + m)] =
-        vehicle_.contacts[longitudinal_contacts_[m]].longitudinal_mass * now.acceleration;
+    F[static_cast<Index>(contacts + tyres + m)] = longitudinal_force(m, now);
 }
 
 std::vector<std::string> CoupledSystem::interaction_force_names() const {

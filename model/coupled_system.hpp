@@ -137,27 +137,76 @@ class CoupledSystem final : public SecondOrderSystem {
   };
   /// The kinematics at time t, recomputed only when t differs from the last call's.
   [[nodiscard]] const Kinematics& kinematics(double t) const;
-  /// F − preload = k·g + c·ġ, the contact force beyond its static share, N.
-  [[nodiscard]] double dynamic_force(std::size_t k, const Kinematics& now, const Vector& u, const Vector& v) const;
+  /// Contact k's radial law now: F = P + k·g + c·ġ along its surface's direction while it
+  /// touches (g its compression, ġ the rate), nothing once it has lifted off. The residual,
+  /// both tangents, the vehicle's own coupling block, girder_loads, interaction_forces and
+  /// the switching functions read a contact's force from here alone, so that a new tyre law
+  /// is one edit. Linear in (g, ġ): its derivatives ∂F/∂g and ∂F/∂ġ are its coefficients.
+  struct RadialLaw {
+    double preload = 0.0;    // P, N
+    double stiffness = 0.0;  // ∂F/∂g, N/m
+    double damping = 0.0;    // ∂F/∂ġ, N·s/m
+    bool lifted = false;
+    /// A spring–damper: without one (a moving force) the force is P whatever the state.
+    [[nodiscard]] bool stiff() const { return stiffness != 0.0 || damping != 0.0; }
+    /// In the equations' derivatives now: stiff and touching.
+    [[nodiscard]] bool active() const { return stiff() && !lifted; }
+    /// F − P while touching, at compression g (m) and rate ġ (m/s).
+    [[nodiscard]] double spring(double g, double g_dot) const { return stiffness * g + damping * g_dot; }
+  };
+  [[nodiscard]] RadialLaw radial_law(std::size_t k) const;
+  /// Contact k's compression g (m) and its rate ġ (m/s) in the state (u, v): ∂g/∂u is its
+  /// bridge row L and −w on the vehicle, ġ = L·v + speed·L'·u − w·v plus the geometry's rates.
+  [[nodiscard]] std::pair<double, double> compression(std::size_t k, const Kinematics& now, const Vector& u,
+                                                      const Vector& v) const;
+  /// Contact k's force in the state (u, v): F (N, compression positive, P included) and
+  /// F − P, the part that moves the vehicle (its weight balances P).
+  struct RadialForce {
+    double total = 0.0, dynamic = 0.0;
+  };
+  [[nodiscard]] RadialForce radial_force(std::size_t k, const Kinematics& now, const Vector& u, const Vector& v) const;
+  /// k·g + c·ġ whether the contact touches or not: its force would be P plus this.
+  [[nodiscard]] double spring_force(std::size_t k, const RadialLaw& law, const Kinematics& now, const Vector& u,
+                                    const Vector& v) const;
+  /// Whether contact k has a spring–damper (RadialLaw::stiff).
+  [[nodiscard]] bool is_stiff(std::size_t k) const { return radial_law(k).stiff(); }
+  /// Rolling tyre j's slip law now (docs/theory.md §4.1): while it grips, the surface pushes
+  /// it with F = −K_α·α along the patch's lateral direction and twists it with M = K'_α·α
+  /// about the surface normal; the beam takes both back. As RadialLaw, the one source of
+  /// its forces for every reader; linear in α, so K_α and K'_α are their derivatives.
+  struct SlipLaw {
+    double cornering = 0.0;  // K_α, N/rad
+    double aligning = 0.0;   // K'_α, N·m/rad
+    bool grips = false;      // not lifted off (at rest the slip's gain is zero)
+  };
+  [[nodiscard]] SlipLaw slip_law(std::size_t j) const;
   /// α of rolling tyre j (rad), docs/theory.md §4.1.
   [[nodiscard]] double slip_angle(std::size_t j, const Kinematics& now, const Vector& u, const Vector& v) const;
-  /// Whether rolling tyre j grips now: it is not lifted off (at rest its gain is zero).
-  [[nodiscard]] bool grips(std::size_t j) const { return !lifted(vehicle_.rolling_tyres[j].contact); }
   /// The slip's gain and speed at train speed v (kSlipFadeSpeed).
   static std::pair<double, double> slip_fade(double v);
-  /// ∂r/∂α of rolling tyre j: r gains α times these terms (system indices).
+  /// ∂r/∂α of rolling tyre j: r gains α times these terms (system indices). Without the
+  /// bridge's rows (empty `rows`), its terms on the vehicle alone.
   template <class Visit>
   void for_each_slip_reaction(std::size_t j, const RollingRows& rows, Visit&& visit) const;
-  /// ∂α/∂v (per system index) of rolling tyre j; ∂α/∂u is −1 on its heading.
+  /// ∂α/∂v (per system index) of rolling tyre j at the slip's gain and speed; ∂α/∂u is
+  /// −gain on its heading. Without the bridge's rows, its terms on the vehicle alone.
   template <class Visit>
-  void for_each_slip_rate(std::size_t j, const Kinematics& now, Visit&& visit) const;
-  /// A contact whose force is in the equations now: stiff and not lifted off.
-  [[nodiscard]] bool is_active(std::size_t k) const { return is_stiff(k) && !lifted(k); }
-  /// k·g + c·ġ whether the contact touches or not: its force would be P plus this.
-  [[nodiscard]] double spring_force(std::size_t k, const Kinematics& now, const Vector& u, const Vector& v) const;
-  [[nodiscard]] bool is_stiff(std::size_t k) const {
-    return vehicle_.contacts[k].stiffness != 0.0 || vehicle_.contacts[k].damping != 0.0;
+  void for_each_slip_rate(std::size_t j, const RollingRows& rows, double gain, double speed, Visit&& visit) const;
+  /// The surface's push m·a along the track on the tyre of longitudinal_contacts_[m], N.
+  [[nodiscard]] double longitudinal_force(std::size_t m, const Kinematics& now) const {
+    return vehicle_.contacts[longitudinal_contacts_[m]].longitudinal_mass * now.acceleration;
   }
+  /// The section point contact k reads at station s: the axis itself for an axis contact.
+  [[nodiscard]] SectionPoint contact_point(std::size_t k, double s) const;
+
+  // The constructor's parts, in the order it calls them.
+  void assemble_structure();
+  void place_contacts();
+  void place_rolling_patches();
+  void find_longitudinal_contacts();
+  /// The contacts' springs and the rolling tyres' slip seen from the vehicle alone.
+  void assemble_vehicle_coupling();
+  void list_coupled_vehicle_unknowns();
 
   std::shared_ptr<const Bridge> bridge_;
   std::shared_ptr<const ReducedBridge> reduced_;
