@@ -19,7 +19,7 @@
 namespace monovbi {
 namespace {
 
-constexpr double pi = std::numbers::pi;
+using std::numbers::pi;
 constexpr double inf = std::numeric_limits<double>::infinity();
 
 AlignmentSegmentSpec straight(double length, double superelevation = 0.0) {

@@ -15,7 +15,7 @@
 namespace monovbi::analysis {
 namespace {
 
-constexpr double pi = std::numbers::pi;
+using std::numbers::pi;
 
 std::vector<double> sine(double amplitude, double frequency_hz, double rate_hz, std::size_t count) {
   std::vector<double> x(count);

@@ -13,7 +13,7 @@
 namespace monovbi {
 namespace {
 
-constexpr double pi = std::numbers::pi;
+using std::numbers::pi;
 
 BridgeSpec single_span(double length, int elements, const SectionProperties& section) {
   BridgeSpec spec;

@@ -14,7 +14,7 @@
 namespace monovbi {
 namespace {
 
-constexpr double pi = std::numbers::pi;
+using std::numbers::pi;
 
 // 10 s at 1 kHz of a 2 Hz, 0.1 m/s² vertical sine at the CG and an 8 Hz, 0.2 m/s² lateral
 // one on floor 1: the Sperling values are the hand calculations of tests/test_analysis.cpp

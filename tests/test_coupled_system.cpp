@@ -17,7 +17,7 @@
 namespace monovbi {
 namespace {
 
-constexpr double pi = std::numbers::pi;
+using std::numbers::pi;
 
 std::shared_ptr<const Bridge> two_span_bridge() {
   BridgeSpec spec;

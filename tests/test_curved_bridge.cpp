@@ -22,15 +22,15 @@ namespace cb = closed_forms::curved_beam;
 using testing::in_plane_hz;
 using testing::out_of_plane_hz;
 
-constexpr double L = 20.0;
+constexpr double span_length = 20.0;  // m
 
 BridgeSpec arc_span(double radius, int elements, double superelevation = 0.0) {
   BridgeSpec spec;
-  spec.spans = {L};
+  spec.spans = {span_length};
   spec.elements_per_span = elements;
   spec.section = testing::pc_track_beam();
   spec.alignment = std::make_shared<const Alignment>(
-      Alignment::circular_arc(L, radius, CurveDirection::right, superelevation));
+      Alignment::circular_arc(span_length, radius, CurveDirection::right, superelevation));
   return spec;
 }
 
@@ -55,8 +55,8 @@ TEST(CurvedBridge, InfiniteRadiusIsTheStraightBridge) {
 TEST(CurvedBridge, OutOfPlaneFrequenciesMatchTheClosedForm) {
   const auto s = testing::pc_track_beam();
   for (double R : {50.0, 150.0, 600.0}) {
-    const auto exact = cb::lowest_out_of_plane_frequencies(3, L, R, s.E * s.I_vertical, s.G * s.J, s.mass_per_length,
-                                                           s.polar_mass_moment_per_length());
+    const auto exact = cb::lowest_out_of_plane_frequencies(3, span_length, R, s.E * s.I_vertical, s.G * s.J,
+                                                           s.mass_per_length, s.polar_mass_moment_per_length());
     const auto fe = out_of_plane_hz(Bridge(arc_span(R, 20)), 3);
     ASSERT_EQ(fe.size(), 3u);
     for (int j = 0; j < 3; ++j) EXPECT_NEAR(fe[j] / exact[j], 1.0, 0.01) << "R = " << R << " mode " << j + 1;
@@ -66,7 +66,7 @@ TEST(CurvedBridge, OutOfPlaneFrequenciesMatchTheClosedForm) {
 // The frequency error falls as h² under refinement on the curve too (R = 50 m, mode 1).
 TEST(CurvedBridge, OutOfPlaneFrequencyConvergesAtSecondOrder) {
   const auto s = testing::pc_track_beam();
-  const double exact = cb::lowest_out_of_plane_frequencies(1, L, 50.0, s.E * s.I_vertical, s.G * s.J,
+  const double exact = cb::lowest_out_of_plane_frequencies(1, span_length, 50.0, s.E * s.I_vertical, s.G * s.J,
                                                            s.mass_per_length, s.polar_mass_moment_per_length())[0];
   std::vector<double> error;
   for (int n : {10, 20, 40}) error.push_back(std::abs(out_of_plane_hz(Bridge(arc_span(50.0, n)), 1)[0] / exact - 1));
@@ -84,7 +84,8 @@ TEST(CurvedBridge, InPlaneModesConvergeAndApproachTheStraightBeam) {
   const double d1 = f[1] - f[0], d2 = f[2] - f[1], d3 = f[3] - f[2];
   EXPECT_NEAR(d1 / d2, 4.0, 0.6);
   EXPECT_NEAR(d2 / d3, 4.0, 0.6);
-  const double straight = 3.141592653589793 / (2 * L * L) * std::sqrt(s.E * s.I_lateral / s.mass_per_length);
+  const double straight =
+      3.141592653589793 / (2 * span_length * span_length) * std::sqrt(s.E * s.I_lateral / s.mass_per_length);
   double previous_gap = std::numeric_limits<double>::infinity();
   for (double R : {50.0, 150.0, 600.0, 1e5}) {
     const double gap = std::abs(in_plane_hz(Bridge(arc_span(R, 20)), 1)[0] / straight - 1);
@@ -102,7 +103,7 @@ TEST(CurvedBridge, StaticMidSpanLoadMatchesTheClosedForm) {
   const double P = 1e5;
   for (double R : {50.0, 150.0, 600.0}) {
     const Bridge bridge(arc_span(R, 20));
-    const AxisInterpolation at = bridge.interpolate(L / 2, AxisDirection::vertical);
+    const AxisInterpolation at = bridge.interpolate(span_length / 2, AxisDirection::vertical);
     Vector f = Vector::Zero(bridge.unknowns());
     for (int k = 0; k < at.count; ++k) f[at.unknown[k]] -= P * at.value[k];
     Eigen::SparseLU<SparseMatrix> lu(bridge.stiffness());
@@ -112,9 +113,9 @@ TEST(CurvedBridge, StaticMidSpanLoadMatchesTheClosedForm) {
     double theta_x = 0.0;
     for (Index i = 0; i < bridge.unknowns(); ++i)
       if (bridge.unknown_name(i) == "bridge span1 node 10 rx") theta_x = u[i];
-    EXPECT_NEAR(deflection / cb::deflection_under_midspan_load(P, L, R, s.E * s.I_vertical, s.G * s.J), 1.0, 0.01)
+    EXPECT_NEAR(deflection / cb::deflection_under_midspan_load(P, span_length, R, s.E * s.I_vertical, s.G * s.J), 1.0, 0.01)
         << "R = " << R;
-    EXPECT_NEAR(-theta_x / cb::twist_under_midspan_load(P, L, R, s.E * s.I_vertical, s.G * s.J), 1.0, 0.01)
+    EXPECT_NEAR(-theta_x / cb::twist_under_midspan_load(P, span_length, R, s.E * s.I_vertical, s.G * s.J), 1.0, 0.01)
         << "R = " << R;
   }
 }

@@ -25,7 +25,7 @@
 namespace monovbi {
 namespace {
 
-constexpr double pi = std::numbers::pi;
+using std::numbers::pi;
 
 std::filesystem::path write_file(const std::string& name, const std::string& text) {
   return testing::write_temp_file("irregularity", name, text);

@@ -17,7 +17,7 @@
 namespace monovbi {
 namespace {
 
-constexpr double pi = std::numbers::pi;
+using std::numbers::pi;
 constexpr int seeds = 50;
 
 using testing::band;
