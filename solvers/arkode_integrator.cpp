@@ -256,6 +256,12 @@ class ArkodeIntegrator final : public Integrator {
 
 }  // namespace
 
+int arkode_table_order(const std::string& table) {
+  const int order = load_table(table)->q;
+  if (order < 1) throw std::logic_error(fmt::format("ARKODE table '{}' states no order of accuracy", table));
+  return order;
+}
+
 std::unique_ptr<Integrator> make_arkode(const IntegratorOptions& options) {
   return std::make_unique<ArkodeIntegrator>(options);
 }

@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 
 #include "solvers/integrator_factories.hpp"
+#include "solvers/integrator_traits.hpp"
 #include "solvers/newmark_family.hpp"
 
 namespace monovbi {
@@ -15,24 +16,75 @@ std::string SolverError::report() const {
                      flag.empty() ? "" : " [" + flag + "]", what());
 }
 
+namespace {
+
+/// Newmark's β–γ family: second order at γ = ½, first order otherwise (Hughes 1987, §9.1).
+IntegratorTraits newmark_traits(const IntegratorOptions& o) {
+  return {IntegratorFamily::fixed_step, o.gamma == 0.5 ? 2 : 1, Refinement::step, &IntegratorOptions::dt};
+}
+
+IntegratorTraits staggered_traits(const IntegratorOptions& o) {
+  IntegratorTraits traits = newmark_traits(o);
+  traits.iterates_coupling = true;
+  return traits;
+}
+
+/// Chung–Hulbert's γ = ½ − αm + αf keeps it second order at every rho_inf.
+IntegratorTraits generalized_alpha_traits(const IntegratorOptions&) {
+  return {IntegratorFamily::fixed_step, 2, Refinement::step, &IntegratorOptions::dt};
+}
+
+IntegratorTraits ida_traits(const IntegratorOptions& o) {
+  return {IntegratorFamily::adaptive, o.max_order, Refinement::tolerance, nullptr};
+}
+
+/// ARKODE adapts its step unless given a fixed one, which then is the knob.
+IntegratorTraits arkode_traits(const IntegratorOptions& o) {
+  const int order = arkode_table_order(o.table);
+  if (o.fixed_step > 0.0) return {IntegratorFamily::fixed_step, order, Refinement::step, &IntegratorOptions::fixed_step};
+  return {IntegratorFamily::adaptive, order, Refinement::tolerance, nullptr};
+}
+
+/// The integrators: each one's name, constructor and properties, listed here only.
+struct IntegratorEntry {
+  const char* name;
+  std::unique_ptr<Integrator> (*make)(const IntegratorOptions&);
+  IntegratorTraits (*traits)(const IntegratorOptions&);
+};
+
+constexpr IntegratorEntry kIntegrators[] = {
+    {"newmark-staggered", make_staggered_newmark, staggered_traits},
+    {"newmark", make_newmark, newmark_traits},
+    {"generalized-alpha", make_generalized_alpha, generalized_alpha_traits},
+    {"ida", make_ida, ida_traits},
+    {"arkode", make_arkode, arkode_traits},
+};
+
+const IntegratorEntry& entry_of(const std::string& name) {
+  for (const IntegratorEntry& e : kIntegrators)
+    if (name == e.name) return e;
+  throw std::invalid_argument("unknown integrator '" + name + "'");
+}
+
+}  // namespace
+
 const std::vector<std::string>& integrator_names() {
-  static const std::vector<std::string> names{"newmark-staggered", "newmark", "generalized-alpha",
-                                              "ida", "arkode"};
+  static const std::vector<std::string> names = [] {
+    std::vector<std::string> all;
+    for (const IntegratorEntry& e : kIntegrators) all.emplace_back(e.name);
+    return all;
+  }();
   return names;
 }
+
+IntegratorTraits integrator_traits(const IntegratorOptions& options) { return entry_of(options.name).traits(options); }
 
 double fixed_step_in_interval(double interval, double max_dt) {
   return interval / static_cast<double>(newmark::steps_in_interval(interval, max_dt));
 }
 
 std::unique_ptr<Integrator> make_integrator(const IntegratorOptions& options) {
-  const std::string& name = options.name;
-  if (name == "newmark-staggered") return make_staggered_newmark(options);
-  if (name == "newmark") return make_newmark(options);
-  if (name == "generalized-alpha") return make_generalized_alpha(options);
-  if (name == "ida") return make_ida(options);
-  if (name == "arkode") return make_arkode(options);
-  throw std::invalid_argument("unknown integrator '" + name + "'");
+  return entry_of(options.name).make(options);
 }
 
 void accelerations_from_equations_of_motion(const SecondOrderSystem& system, double t,

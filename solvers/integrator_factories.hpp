@@ -2,6 +2,7 @@
 // Constructors behind make_integrator(); one per integrator family.
 
 #include <memory>
+#include <string>
 
 #include "solvers/integrator.hpp"
 
@@ -19,5 +20,9 @@ std::unique_ptr<Integrator> make_staggered_newmark(const IntegratorOptions& opti
 /// SUNDIALS IDA (variable-order BDF) and ARKODE ARKStep (DIRK/ESDIRK), both with KLU.
 std::unique_ptr<Integrator> make_ida(const IntegratorOptions& options);
 std::unique_ptr<Integrator> make_arkode(const IntegratorOptions& options);
+
+/// The order of accuracy SUNDIALS gives the DIRK table of this name (its q), or the
+/// trapezoid's 2; throws std::invalid_argument for an unknown table.
+int arkode_table_order(const std::string& table);
 
 }  // namespace monovbi
