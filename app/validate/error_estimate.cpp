@@ -9,39 +9,26 @@
 #include <fmt/ostream.h>
 
 #include "app/output/output.hpp"
+#include "solvers/integrator_traits.hpp"
 #include "solvers/newmark_family.hpp"
 
 namespace monovbi {
 
 namespace {
 
-bool is_adaptive(const IntegratorOptions& o) {
-  return (o.name == "ida" || o.name == "arkode") && !(o.name == "arkode" && o.fixed_step > 0.0);
-}
-
-/// The order of an ARKODE Butcher table from its name's last field (…_6_3_4: order 4);
-/// the trapezoid is order 2.
-int arkode_table_order(const std::string& table) {
-  if (table == "trapezoid") return 2;
-  const auto last = table.find_last_of('_');
-  if (last != std::string::npos && last + 1 < table.size()) {
-    const std::string digits = table.substr(last + 1);
-    if (digits.find_first_not_of("0123456789") == std::string::npos) return std::stoi(digits);
-  }
-  return 2;
-}
-
 /// The step the fixed-step integrators really take: Δt shortened to divide the output interval.
 double effective_step(double dt, double output_interval_s) {
   return output_interval_s / static_cast<double>(newmark::steps_in_interval(output_interval_s, dt));
 }
 
-nlohmann::ordered_json settings_of(const IntegratorOptions& o, Refinement refinement) {
-  if (refinement == Refinement::tolerance)
+nlohmann::ordered_json settings_of(const IntegratorOptions& o) {
+  const IntegratorTraits traits = integrator_traits(o);
+  if (traits.knob == Refinement::tolerance)
     return {{"rtol", o.rtol}, {"atol_m", o.atol}, {"atol_velocity_m_per_s", o.atol_velocity}};
-  if (o.name == "arkode") return {{"fixed_step_s", o.fixed_step}};
-  nlohmann::ordered_json s = {{"dt_s", o.dt}};
-  if (o.name == "newmark-staggered") s["coupling_tolerance"] = o.coupling_tolerance;
+  // Each step under its own option's name.
+  const char* key = traits.step == &IntegratorOptions::fixed_step ? "fixed_step_s" : "dt_s";
+  nlohmann::ordered_json s = {{key, o.*traits.step}};
+  if (traits.iterates_coupling) s["coupling_tolerance"] = o.coupling_tolerance;
   return s;
 }
 
@@ -62,30 +49,23 @@ Json relative_or_null(double value, double reference) {
 
 RefinementPlan plan_refinement(const IntegratorOptions& base, int runs, double output_interval_s) {
   if (runs != 2 && runs != 3) throw std::invalid_argument(fmt::format("error estimate: {} runs (expected 2 or 3)", runs));
+  const IntegratorTraits traits = integrator_traits(base);
   RefinementPlan plan;
-  plan.refinement = is_adaptive(base) ? Refinement::tolerance : Refinement::step;
+  plan.refinement = traits.knob;
+  plan.formal_order = traits.order;
   IntegratorOptions first = base;
-  if (plan.refinement == Refinement::step) {
-    if (base.name == "arkode") {
-      plan.formal_order = arkode_table_order(base.table);
-      first.fixed_step = effective_step(base.fixed_step, output_interval_s);
-    } else {
-      first.dt = effective_step(base.dt, output_interval_s);
-    }
-  }
+  if (plan.refinement == Refinement::step) first.*traits.step = effective_step(base.*traits.step, output_interval_s);
   plan.runs.push_back(first);
   for (int k = 1; k < runs; ++k) {
     IntegratorOptions finer = plan.runs.back();
     if (plan.refinement == Refinement::tolerance) {
       finer.rtol /= 10, finer.atol /= 10, finer.atol_velocity /= 10;
-    } else if (base.name == "arkode") {
-      finer.fixed_step /= 2;
     } else {
-      finer.dt /= 2;
+      finer.*traits.step /= 2;
     }
     plan.runs.push_back(finer);
   }
-  if (base.name == "newmark-staggered") {
+  if (traits.iterates_coupling) {
     IntegratorOptions tighter = first;
     tighter.coupling_tolerance /= 100;
     plan.coupling_rerun = tighter;
@@ -197,7 +177,7 @@ Json estimate_errors(const Simulation& simulation, const Json& base_summary, int
   const auto started = std::chrono::steady_clock::now();
   auto rerun = [&](const IntegratorOptions& options, const char* what) {
     if (progress)
-      fmt::print(*progress, "error estimate: rerun {} ({})\n", what, settings_of(options, plan.refinement).dump());
+      fmt::print(*progress, "error estimate: rerun {} ({})\n", what, settings_of(options).dump());
     return peaks_of(make_summary(simulation, simulation.run(options)));
   };
   for (std::size_t k = 1; k < plan.runs.size(); ++k) {
@@ -208,7 +188,7 @@ Json estimate_errors(const Simulation& simulation, const Json& base_summary, int
   Json out;
   out["refinement"] = plan.refinement == Refinement::step ? "step" : "tolerance";
   out["runs"] = Json::array();
-  for (const IntegratorOptions& o : plan.runs) out["runs"].push_back(settings_of(o, plan.refinement));
+  for (const IntegratorOptions& o : plan.runs) out["runs"].push_back(settings_of(o));
   if (plan.refinement == Refinement::step) out["formal_order"] = plan.formal_order;
   for (const PeakSequence& p : peaks) {
     const PeakErrorEstimate e = plan.refinement == Refinement::step ? estimate_step_error(p.peaks, plan.formal_order)

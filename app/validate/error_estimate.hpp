@@ -11,20 +11,17 @@
 #include <nlohmann/json.hpp>
 
 #include "app/run/simulation.hpp"
+#include "solvers/integrator_traits.hpp"
 
 namespace monovbi {
-
-/// What a refinement sequence refines: the fixed step Δt, or the tolerances of an
-/// adaptive integrator (rtol, atol and atol_velocity together).
-enum class Refinement { step, tolerance };
 
 /// The runs of an error estimate: the base settings first, then each refinement (Δt/2, Δt/4
 /// or rtol/10, rtol/100), and for the staggered scheme a rerun at coupling tolerance E/100.
 struct RefinementPlan {
   Refinement refinement = Refinement::step;
   std::vector<IntegratorOptions> runs;               ///< runs[0]: the base run's settings
-  std::optional<IntegratorOptions> coupling_rerun;   ///< newmark-staggered only
-  int formal_order = 2;  ///< of the fixed-step scheme in Δt (step refinement)
+  std::optional<IntegratorOptions> coupling_rerun;   ///< integrators that iterate the coupling only
+  int formal_order = 2;  ///< the integrator's order in Δt (integrator_traits; used by step refinement)
 };
 
 /// The plan for `runs` = 2 or 3 runs in all. Fixed steps are the ones the integrator really
