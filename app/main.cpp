@@ -32,6 +32,7 @@
 #include "app/output/vtk_writer.hpp"
 #include "model/track/irregularity.hpp"
 #include "model/bridge/modal_analysis.hpp"
+#include "solvers/integrator.hpp"
 
 namespace {
 
@@ -280,7 +281,7 @@ int main(int argc, char** argv) {
   RunArguments run_args;
   CLI::App* run = app.add_subcommand("run", "Run a scenario; writes DIR/history.csv and DIR/summary.json");
   run->add_option("scenario", run_args.scenario, "Scenario file (TOML)")->required();
-  run->add_option("--solver", run_args.solver, "Integrator: newmark-staggered, newmark, generalized-alpha, ida, arkode");
+  run->add_option("--solver", run_args.solver, fmt::format("Integrator: {}", fmt::join(integrator_names(), ", ")));
   run->add_option("--set", run_args.sets, "Override a key: section.key=value (value read as TOML)");
   run->add_option("--out", run_args.out, "Output folder (default out/<name>/)");
   run->add_flag("--quiet", run_args.quiet, "Print nothing on success but the warnings (on stderr)");

@@ -14,6 +14,7 @@
 #include "app/scenario/scenario.hpp"
 #include "app/run/simulation.hpp"
 #include "model/track/csv.hpp"
+#include "solvers/integrator_traits.hpp"
 
 namespace monovbi {
 
@@ -243,14 +244,27 @@ void print_checks(std::ostream& out, const std::vector<QuantityCheck>& checks, c
              checks.size());
 }
 
+/// The integrators that adapt their step at their defaults: a reference converges as its
+/// tolerance is tightened, whatever the history's own step was.
+std::vector<std::string> adaptive_integrators() {
+  std::vector<std::string> adaptive;
+  for (const std::string& name : integrator_names()) {
+    IntegratorOptions options;
+    options.name = name;
+    if (integrator_traits(options).family == IntegratorFamily::adaptive) adaptive.push_back(name);
+  }
+  return adaptive;
+}
+
 }  // namespace
 
 int check_history_command(const ValidateArguments& args, const std::filesystem::path& data_dir) {
   if (args.scenario.empty()) throw ScenarioError("validate: --history needs --scenario, the scenario it was computed for");
   if (!args.measured.empty() || !args.cases.empty())
     throw ScenarioError("validate: --history checks one history; give no --measured or validation file with it");
-  if (args.reference_solver != "ida" && args.reference_solver != "arkode")
-    throw ScenarioError(fmt::format("--reference-solver {}: expected ida or arkode", args.reference_solver));
+  const std::vector<std::string> references = adaptive_integrators();
+  if (std::find(references.begin(), references.end(), args.reference_solver) == references.end())
+    throw ScenarioError(fmt::format("--reference-solver {}: expected {}", args.reference_solver, fmt::join(references, " or ")));
   if (!(args.reference_rtol > 0) || !(args.reference_rtol < 1))
     throw ScenarioError(fmt::format("--reference-rtol {:g}: must be in (0, 1)", args.reference_rtol));
   Processing p;
