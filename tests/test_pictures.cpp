@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -127,9 +128,57 @@ TEST(Pictures, QuickLookAndVtkSeriesOfTheMainJob) {
   ASSERT_EQ(o.exit_code, 0) << o.err;
   EXPECT_EQ(o.err, "") << "stderr is a file here: no progress line";
 
-  const std::string png = read_text(out / "quicklook.png");
-  ASSERT_GE(png.size(), 8u);
+  const fs::path picture = out / "quicklook.png";
+  const std::string png = read_text(picture);
+  ASSERT_GE(png.size(), 33u) << "signature (8) + IHDR chunk (4 length, 4 type, 13 data, 4 CRC)";
   EXPECT_EQ(png.substr(0, 8), std::string("\x89PNG\r\n\x1a\n", 8));
+  // The first chunk must be IHDR (PNG spec §11.2.2): big-endian width, height, then bit
+  // depth and colour type. scripts/quicklook.py draws figsize=(13, 10) inches at dpi=100
+  // with no bbox_inches="tight", so the canvas is exactly 1300 × 1000 pixels; matplotlib's
+  // Agg backend writes 8-bit RGBA (colour type 6).
+  const auto byte = [&](std::size_t i) { return static_cast<std::uint32_t>(static_cast<unsigned char>(png[i])); };
+  const auto be32 = [&](std::size_t i) { return byte(i) << 24 | byte(i + 1) << 16 | byte(i + 2) << 8 | byte(i + 3); };
+  EXPECT_EQ(be32(8), 13u) << "IHDR's length";
+  EXPECT_EQ(png.substr(12, 4), "IHDR");
+  EXPECT_EQ(be32(16), 1300u) << "width: 13 in at 100 dpi";
+  EXPECT_EQ(be32(20), 1000u) << "height: 10 in at 100 dpi";
+  EXPECT_EQ(byte(24), 8u) << "bit depth";
+  EXPECT_EQ(byte(25), 6u) << "colour type: RGBA";
+  // Its content, decoded by the same /usr/bin/python3 and matplotlib that drew it (no zlib
+  // needed here): the pixels' shape, how many distinct colours, the share of pixels that are
+  // not the white background, and the pixels of the pure red (1, 0, 0) that the script uses
+  // only for the ±1.40 m/s² limit lines and the zero-force line. A blank or all-background
+  // canvas has one colour, no ink and no red.
+  const fs::path script = dir / "pixels.py", counts = dir / "pixels.txt";
+  {
+    std::ofstream py(script);
+    py << "import sys\nimport numpy as np\nimport matplotlib\nmatplotlib.use('Agg')\nimport matplotlib.image as mpimg\n"
+          "a = mpimg.imread(sys.argv[1])\n"
+          "rgb = a[..., :3]\n"
+          "colours = len(np.unique((255 * a).round().astype(np.uint8).reshape(-1, a.shape[2]), axis=0))\n"
+          "ink = float((rgb < 0.98).any(axis=2).mean())\n"
+          "red = int(((rgb[..., 0] > 0.9) & (rgb[..., 1] < 0.1) & (rgb[..., 2] < 0.1)).sum())\n"
+          "print(a.shape[1], a.shape[0], a.shape[2], colours, ink, red)\n";
+  }
+  ASSERT_EQ(monovbi::testing::shell("/usr/bin/python3 '" + script.string() + "' '" + picture.string() + "' >'" +
+                                    counts.string() + "'"),
+            0);
+  std::istringstream decoded(read_text(counts));
+  std::size_t width = 0, height = 0, channels = 0, colours = 0, red = 0;
+  double ink = 0.0;
+  ASSERT_TRUE(decoded >> width >> height >> channels >> colours >> ink >> red) << read_text(counts);
+  EXPECT_EQ(width, 1300u);
+  EXPECT_EQ(height, 1000u);
+  EXPECT_EQ(channels, 4u);
+  // Measured on this run: 4049 colours, 7.9 % ink, 1257 red pixels. The same 3 × 2 grid of
+  // axes with nothing plotted (frames, ticks, labels only) gives 170 colours, 2.5 % ink and
+  // no red; a blank canvas 1, 0 and 0. The bounds sit between: the curves' anti-aliased
+  // colours (over 1000), their ink (over 4 %), and the dashed red lines (±1.40 m/s² on the
+  // beam's LVA panel, 0 kN on the tyre panel: over 200 pixels).
+  EXPECT_GT(colours, 1000u);
+  EXPECT_GT(ink, 0.04);
+  EXPECT_LT(ink, 0.9) << "not a flood fill";
+  EXPECT_GT(red, 200u);
 
   const Element pvd = parse_xml(read_text(vtk / "series.pvd"));
   EXPECT_EQ(pvd.name, "VTKFile");
