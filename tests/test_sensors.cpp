@@ -182,7 +182,31 @@ TEST(Sensors, CarPointMaximaAreInTheSummary) {
   ASSERT_TRUE(summary["vehicles"].contains("car1.seat"));
   EXPECT_EQ(summary["vehicles"]["car1.seat"]["az_max"].get<double>(), run.history.max_abs("car1.seat.az"));
   EXPECT_EQ(summary["vehicles"]["car1.floor2"]["ay_max"].get<double>(), run.history.max_abs("car1.floor2.ay"));
-  EXPECT_GT(run.history.max_abs("car1.seat.az"), 0.0);
+  // The seat reads the body's rigid motion, which the history's other columns of the same
+  // body give independently: the CG (x = 0) and the floors above the bogies (floor1 at
+  // x = +4.8 m, floor2 at −4.8 m, both y = 0, z = 1.13 m; the CG 2.1 m up). Vertically
+  // az(x) = z̈ − θ̈·x is linear in x, so at the seat (x = 5, y = 0)
+  //   az = car1.az + (floor1.az − floor2.az)·5/9.6;
+  // laterally ay = ÿ − φ̈·(z − 2.1) + ψ̈·x, with ψ̈ = (floor1.ay − floor2.ay)/9.6 and
+  // φ̈ = −((floor1.ay + floor2.ay)/2 − car1.ay)/(1.13 − 2.1), so at z = 1.6
+  //   ay = car1.ay − φ̈·(1.6 − 2.1) + 5·ψ̈.
+  // Both are identities of one state's linear readings: round-off, 1e-9 of the column's peak.
+  const double half = 4.8, x = 5.0, floor_z = 1.13 - 2.1, seat_z = 1.6 - 2.1;
+  const History& h = run.history;
+  const std::size_t cg_z = h.column("car1.az"), f1_z = h.column("car1.floor1.az"), f2_z = h.column("car1.floor2.az"),
+                    seat_az = h.column("car1.seat.az"), cg_y = h.column("car1.ay"), f1_y = h.column("car1.floor1.ay"),
+                    f2_y = h.column("car1.floor2.ay"), seat_ay = h.column("car1.seat.ay");
+  const double peak_z = h.max_abs("car1.seat.az"), peak_y = h.max_abs("car1.seat.ay");
+  ASSERT_GT(peak_z, 1e-3) << "the irregular track shakes the body";
+  ASSERT_GT(peak_y, 1e-4);
+  for (const auto& row : h.rows) {
+    const double az = row[cg_z] + (row[f1_z] - row[f2_z]) * x / (2 * half);
+    const double yaw = (row[f1_y] - row[f2_y]) / (2 * half);
+    const double roll = -(0.5 * (row[f1_y] + row[f2_y]) - row[cg_y]) / floor_z;
+    const double ay = row[cg_y] - roll * seat_z + yaw * x;
+    EXPECT_NEAR(row[seat_az], az, 1e-9 * peak_z) << "t = " << row[0];
+    EXPECT_NEAR(row[seat_ay], ay, 1e-9 * peak_y) << "t = " << row[0];
+  }
 }
 
 }  // namespace
