@@ -3,7 +3,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <complex>
 #include <numbers>
 
 #include "analysis/comfort.hpp"
@@ -43,10 +45,34 @@ TEST(ComfortSummary, MeasuresEveryPointOfEveryBody) {
 // force: no bodies at all. Both summaries still build.
 TEST(ComfortSummary, SprungMassAndMovingForceRuns) {
   const Simulation sprung(load_scenario(testing::scenario_path("yang-yau.toml")));
-  const auto summary = make_summary(sprung, sprung.run());
+  const RunResult run = sprung.run();
+  const auto summary = make_summary(sprung, run);
   const auto& cg = summary["comfort"]["bodies"]["car1"]["cg"];
   EXPECT_TRUE(cg["sperling_vertical"].is_null());
-  EXPECT_GT(cg["aw_vertical"].get<double>(), 0.0);
+  // a_w against an independent computation from its definition, in the frequency domain:
+  // by Parseval, a_w² = Σ_k |W(f_k)|²·|X_k|²/N² over the record's DFT X_k (every line,
+  // f_k folded to |f|), with W the standard's analog weighting (Annex A), not the biquads
+  // the summary filters with in time. The two differ by (i) the causal filter's start from
+  // rest against the DFT's periodic extension of a 0.9 s record (leakage at the record's
+  // ends) and (ii) the bilinear transform's gain error, under 0.5 % below 20 Hz at 1 kHz.
+  // Measured: 0.9868 (1.3 % low); 5 % keeps (i) and (ii) and fails any wrong weighting, a
+  // missing √, or a record taken from the wrong column.
+  const std::vector<double> az = testing::column_until(run.history, "car1.az", 1e9);
+  const auto n = az.size();
+  ASSERT_GT(n, 500u);
+  const double rate = 1.0 / (run.history.rows[1][0] - run.history.rows[0][0]);
+  double power = 0.0;
+  for (std::size_t k = 0; k < n; ++k) {
+    std::complex<double> x = 0.0;
+    for (std::size_t i = 0; i < n; ++i)
+      x += az[i] * std::polar(1.0, -2 * pi * static_cast<double>(k * i % n) / static_cast<double>(n));
+    const double f = static_cast<double>(std::min(k, n - k)) * rate / static_cast<double>(n);
+    power += std::norm(analysis::iso2631_analog_response(analysis::Iso2631Weighting::Wk, f)) * std::norm(x);
+  }
+  const double aw_by_definition = std::sqrt(power) / static_cast<double>(n);
+  EXPECT_GT(aw_by_definition, 1e-3) << "the sprung mass does move";
+  EXPECT_NEAR(cg["aw_vertical"].get<double>() / aw_by_definition, 1.0, 0.05)
+      << cg["aw_vertical"].get<double>() << " against " << aw_by_definition;
   EXPECT_EQ(summary["units"]["aw_vertical"], "m/s^2");
   EXPECT_EQ(summary["comfort"]["notes"].size(), 2u);
   History none;
