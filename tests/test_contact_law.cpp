@@ -61,7 +61,7 @@ VehicleModel with_running_tyres(VehicleModel vehicle, Change&& change) {
   return vehicle;
 }
 
-Vector random_vector(Index n, unsigned seed, double scale) {
+Vector random_state(Index n, unsigned seed, double scale) {
   std::srand(seed);
   return Vector::Random(n) * scale;
 }
@@ -104,7 +104,7 @@ class ContactLaw : public ::testing::TestWithParam<std::string> {
     const double length = simulation.system().bridge().length(), train = vehicle.length();
     t_ = 0.5 * (length + train) / vehicle.motion.speed(0.0);
     const Index n = base_->size();
-    u_ = random_vector(n, 1, 1e-3), v_ = random_vector(n, 2, 1e-2), a_ = random_vector(n, 3, 1e-1);
+    u_ = random_state(n, 1, 1e-3), v_ = random_state(n, 2, 1e-2), a_ = random_state(n, 3, 1e-1);
   }
 
   std::unique_ptr<const CoupledSystem> base_, changed_, added_;

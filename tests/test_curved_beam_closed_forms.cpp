@@ -18,7 +18,7 @@ namespace {
 
 using namespace closed_forms::curved_beam;
 
-constexpr double inf = std::numeric_limits<double>::infinity();
+constexpr double infinite_radius = std::numeric_limits<double>::infinity();
 
 // PC track beam (tests/support/sections.hpp), L = 20 m.
 constexpr double E = 3.45e10, G = 1.4375e10, I_vertical = 0.2391, I_lateral = 0.0768,
@@ -44,7 +44,7 @@ TEST(CurvedBeamClosedForms, OutOfPlaneStraightLimit) {
       EXPECT_LT(rel(f2, hi), 1e-6) << "n = " << n << ", R = " << R;
       EXPECT_LT(rel(frequency_out_of_plane_culver(n, L, R, EI, GJ, m), b), 1e-6);
     }
-    const auto [f1, f2] = frequencies_out_of_plane(n, L, inf, EI, GJ, m, rhoIp);
+    const auto [f1, f2] = frequencies_out_of_plane(n, L, infinite_radius, EI, GJ, m, rhoIp);
     EXPECT_LT(rel(f1, lo), 1e-13);
     EXPECT_LT(rel(f2, hi), 1e-13);
   }
@@ -55,7 +55,7 @@ TEST(CurvedBeamClosedForms, InPlaneStraightLimit) {
     const double lam = n * pi / L;
     const double bending = straight_bending_hz(n, EI_lateral, m);
     const double axial_free_free = lam * std::sqrt(EA / m) / (2 * pi);
-    for (double R : {1e6, inf}) {
+    for (double R : {1e6, infinite_radius}) {
       const auto [f1, f2] = frequencies_in_plane_tangentially_free(n, L, R, EI_lateral, EA, m);
       EXPECT_LT(rel(f1, std::min(bending, axial_free_free)), 1e-6);
       EXPECT_LT(rel(f2, std::max(bending, axial_free_free)), 1e-6);
@@ -128,7 +128,7 @@ TEST(CurvedBeamClosedForms, OutOfPlaneRootsAreConsistent) {
   }
   // Curvature lowers the fundamental monotonically.
   double previous = 0.0;
-  for (double R : {30.0, 50.0, 150.0, 600.0, inf}) {
+  for (double R : {30.0, 50.0, 150.0, 600.0, infinite_radius}) {
     const double f = frequencies_out_of_plane(1, L, R, EI, GJ, m, rhoIp).first;
     EXPECT_GT(f, previous);
     previous = f;
@@ -137,7 +137,7 @@ TEST(CurvedBeamClosedForms, OutOfPlaneRootsAreConsistent) {
 
 TEST(CurvedBeamClosedForms, StaticSeriesMatchesClosedForm) {
   const double P = 1.0e5;
-  for (double R : {8.0, 12.0, 20.0, 50.0, 150.0, 600.0, 1e4, 1e7, inf}) {
+  for (double R : {8.0, 12.0, 20.0, 50.0, 150.0, 600.0, 1e4, 1e7, infinite_radius}) {
     const auto s = static_response_series(P, L / 2, L / 2, L, R, EI, GJ);
     const double d = deflection_under_midspan_load(P, L, R, EI, GJ);
     const double t = twist_under_midspan_load(P, L, R, EI, GJ);
@@ -183,7 +183,7 @@ TEST(CurvedBeamClosedForms, StaticReciprocitySymmetryAndPositivity) {
       }
     }
   }
-  double previous_d = inf, previous_t = inf;
+  double previous_d = infinite_radius, previous_t = infinite_radius;
   for (double R : {30.0, 50.0, 150.0, 600.0}) {
     const double d = deflection_under_midspan_load(P, L, R, EI, GJ);
     const double t = twist_under_midspan_load(P, L, R, EI, GJ);
@@ -210,7 +210,7 @@ TEST(CurvedBeamClosedForms, PcTrackBeamTable) {
   std::cout << "PC track beam, L = 20 m, fork supports; out-of-plane frequencies (Hz)\n"
             << "      R [m]  Phi [rad] | n=1 bend  n=1 tors | n=2 bend  n=2 tors | n=3 bend  "
                "n=3 tors | lowest three\n";
-  for (double R : {50.0, 150.0, 600.0, inf}) {
+  for (double R : {50.0, 150.0, 600.0, infinite_radius}) {
     const double Phi = L / R;
     std::string row = std::isinf(R) ? std::string("        inf") : format("%11.0f", R);
     row += format("  %9.5f |", Phi);
@@ -227,7 +227,7 @@ TEST(CurvedBeamClosedForms, PcTrackBeamTable) {
   }
   std::cout << "Static P = 100 kN at mid-span: deflection (mm, down), twist (mrad, outer edge "
                "down), end torque (kN.m)\n";
-  for (double R : {50.0, 150.0, 600.0, inf}) {
+  for (double R : {50.0, 150.0, 600.0, infinite_radius}) {
     const double d = deflection_under_midspan_load(P, L, R, EI, GJ);
     const double t = twist_under_midspan_load(P, L, R, EI, GJ);
     const double torque = std::isinf(R) ? 0.0 : P * R / 2 * (1 / std::cos(L / (2 * R)) - 1);
@@ -242,12 +242,12 @@ TEST(CurvedBeamClosedForms, PcTrackBeamTable) {
   // fork supports, rotational lumped mass in each element's frame) converges to these at O(h²):
   // at R = 50 m its errors are −4.2e-4 (f1), +2.3e-4 (deflection), +3.0e-3 (twist) with 20
   // elements and −2.6e-5, +1.4e-5, +1.9e-4 with 80.
-  EXPECT_NEAR(frequencies_out_of_plane(1, L, inf, EI, GJ, m, rhoIp).first, 6.317338, 1e-6);
-  EXPECT_NEAR(frequencies_out_of_plane(1, L, inf, EI, GJ, m, rhoIp).second, 47.460435, 1e-6);
+  EXPECT_NEAR(frequencies_out_of_plane(1, L, infinite_radius, EI, GJ, m, rhoIp).first, 6.317338, 1e-6);
+  EXPECT_NEAR(frequencies_out_of_plane(1, L, infinite_radius, EI, GJ, m, rhoIp).second, 47.460435, 1e-6);
   EXPECT_NEAR(frequencies_out_of_plane(1, L, 50.0, EI, GJ, m, rhoIp).first, 6.069643, 1e-6);
   EXPECT_NEAR(deflection_under_midspan_load(P, L, 50.0, EI, GJ), 2.1835184e-3, 1e-10);
   EXPECT_NEAR(twist_under_midspan_load(P, L, 50.0, EI, GJ), 1.6268818e-4, 1e-11);
-  EXPECT_NEAR(deflection_under_midspan_load(P, L, inf, EI, GJ), P * L * L * L / (48 * EI), 1e-15);
+  EXPECT_NEAR(deflection_under_midspan_load(P, L, infinite_radius, EI, GJ), P * L * L * L / (48 * EI), 1e-15);
 }
 
 }  // namespace

@@ -189,14 +189,14 @@ TEST(ErrorEstimate, ReductionShareIsTheDifferenceFromTheFiniteElementBridge) {
 
 using Outcome = testing::CliOutcome;
 
-Outcome monovbi(const std::string& arguments) { return testing::run_cli(arguments, testing::process_dir("estimate")); }
+Outcome monovbi_estimate(const std::string& arguments) { return testing::run_cli(arguments, testing::process_dir("estimate")); }
 
 // The command line and the scenario key: summary.json gets error_estimate, stdout its table;
 // the staggered scheme also its coupling tolerance's effect; bad values are bad input.
 TEST(ErrorEstimateCommand, SummaryTableAndBadValues) {
   const std::string scenario = testing::scenario_path("yang-yau.toml");
   const auto out = testing::absent_path("estimate", "out");
-  const Outcome run = monovbi(fmt::format("run {} --error-estimate=3 --out {}", scenario, out.string()));
+  const Outcome run = monovbi_estimate(fmt::format("run {} --error-estimate=3 --out {}", scenario, out.string()));
   ASSERT_EQ(run.exit_code, 0) << run.err;
   EXPECT_NE(run.out.find("error estimate (Richardson extrapolation in the step, runs at 0.0005 s, 0.00025 s, "
                          "0.000125 s)"), std::string::npos) << run.out;
@@ -210,7 +210,7 @@ TEST(ErrorEstimateCommand, SummaryTableAndBadValues) {
   EXPECT_TRUE(e.at("coupling").at("bridge").at("span1.mid").at("uz_max").contains("effect"));
   EXPECT_DOUBLE_EQ(e.at("coupling").at("coupling_tolerance")[1].get<double>(), 1e-6);
 
-  const Outcome keyed = monovbi(fmt::format("run {} --solver ida --set solver.error_estimate=true --out {}", scenario,
+  const Outcome keyed = monovbi_estimate(fmt::format("run {} --solver ida --set solver.error_estimate=true --out {}", scenario,
                                             out.string()));
   ASSERT_EQ(keyed.exit_code, 0) << keyed.err;
   const auto tolerance = nlohmann::json::parse(std::ifstream(out / "summary.json")).at("error_estimate");
@@ -218,9 +218,9 @@ TEST(ErrorEstimateCommand, SummaryTableAndBadValues) {
   EXPECT_DOUBLE_EQ(tolerance.at("runs")[1].at("rtol").get<double>(), 1e-5);
 
   std::filesystem::remove_all(out);
-  const Outcome four = monovbi(fmt::format("run {} --error-estimate=4 --out {}", scenario, out.string()));
+  const Outcome four = monovbi_estimate(fmt::format("run {} --error-estimate=4 --out {}", scenario, out.string()));
   EXPECT_EQ(four.exit_code, 2);
-  const Outcome word = monovbi(fmt::format("run {} --set solver.error_estimate=yes --out {}", scenario, out.string()));
+  const Outcome word = monovbi_estimate(fmt::format("run {} --set solver.error_estimate=yes --out {}", scenario, out.string()));
   EXPECT_EQ(word.exit_code, 2);
   EXPECT_NE(word.err.find("solver.error_estimate"), std::string::npos) << word.err;
   EXPECT_EQ(testing::line_count(word.err), 1) << word.err;

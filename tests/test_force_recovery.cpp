@@ -51,7 +51,7 @@ mass = 5750.0
 stiffness = 1.595e6
 damping = 0.0)";
 
-Simulation jiaoxin(const std::vector<std::string>& sets, const std::string& vehicle = "", const std::string& extra = "") {
+Simulation jiaoxin_viaduct(const std::vector<std::string>& sets, const std::string& vehicle = "", const std::string& extra = "") {
   std::vector<Override> overrides{parse_override("output.bridge_forces=true")};
   for (const auto& set : sets) overrides.push_back(parse_override(set));
   return Simulation(load_scenario(jiaoxin_with(vehicle, extra), overrides));
@@ -90,7 +90,7 @@ std::vector<Case> cases() {
 }
 
 /// Σ of the columns ending in `component` whose name starts with `prefix`.
-double sum_of(const std::vector<std::string>& columns, const std::vector<double>& values, const std::string& prefix,
+double sum_of_columns(const std::vector<std::string>& columns, const std::vector<double>& values, const std::string& prefix,
               const std::string& component) {
   double sum = 0.0;
   for (std::size_t k = 0; k < values.size(); ++k)
@@ -147,8 +147,8 @@ Balance sweep_statics(const Simulation& simulation) {
     Vector f = Vector::Zero(bridge.full_dofs());
     for (const GirderLoad& load : loads) bridge.add_nodal_load(load.station, load.point, load.along, load.turning, f);
     const double tyres = -bridge.resultant(f).z();
-    const double bearings = sum_of(forces.columns(), values, "span", ".fz") - girders - tyres;
-    const double foundations = sum_of(forces.columns(), values, "pier", ".fz") +
+    const double bearings = sum_of_columns(forces.columns(), values, "span", ".fz") - girders - tyres;
+    const double foundations = sum_of_columns(forces.columns(), values, "pier", ".fz") +
                                value_of(forces.columns(), values, "span1.bearing_start.fz") +
                                value_of(forces.columns(), values, last_bearing) - girders - piers - tyres;
     if (std::abs(bearings) > std::abs(balance.worst_bearings)) balance.worst_bearings = bearings, balance.at_station = x;
@@ -165,7 +165,7 @@ class StaticEquilibrium : public ::testing::TestWithParam<Case> {};
 // piers too, wherever the vehicle stands — to 1e-6 of its weight (the mode-acceleration
 // state solves the full stiffness; round-off is ~1e-10 of the bridge's load).
 TEST_P(StaticEquilibrium, BearingsAndFoundationsCarryTheLoadsEverywhere) {
-  const Simulation simulation = jiaoxin(GetParam().sets, GetParam().vehicle);
+  const Simulation simulation = jiaoxin_viaduct(GetParam().sets, GetParam().vehicle);
   const double weight = vehicle_weight(simulation.scenario());
   const Balance balance = sweep_statics(simulation);
   EXPECT_GT(balance.states, 150);
@@ -180,7 +180,7 @@ INSTANTIATE_TEST_SUITE_P(EveryModel, StaticEquilibrium, ::testing::ValuesIn(case
 // The check above is not vacuous: on the reduced bridge the kept modes' own displacements
 // (the mode-displacement reading) miss a bogie's load near a joint by a large share of it.
 TEST(StaticEquilibrium, ModeDisplacementReadingBreaksItNearTheJoints) {
-  const Simulation simulation = jiaoxin({"output.recovery=\"mode-displacement\""});
+  const Simulation simulation = jiaoxin_viaduct({"output.recovery=\"mode-displacement\""});
   ASSERT_NE(simulation.system().reduced(), nullptr);
   const Balance balance = sweep_statics(simulation);
   EXPECT_GT(std::abs(balance.worst_bearings), 0.01 * vehicle_weight(simulation.scenario()));
@@ -197,7 +197,7 @@ struct MidSpan {
 MidSpan mass_at_mid_span(const std::string& model) {
   std::vector<std::string> sets{fmt::format("bridge.reduction=\"{}\"", model)};
   sets.insert(sets.end(), kStraight.begin(), kStraight.end());
-  const Simulation simulation = jiaoxin(sets, kMass, kQuarterSection);
+  const Simulation simulation = jiaoxin_viaduct(sets, kMass, kQuarterSection);
   const CoupledSystem& system = simulation.system();
   const Bridge& bridge = system.bridge();
   const double t = 0.5 * (bridge.span_start(1) + bridge.span_start(2)) / system.vehicle().motion.speed(0.0);

@@ -23,32 +23,32 @@ namespace {
 
 namespace fs = std::filesystem;
 
-const testing::ProcessFolder kFolder{"history_check"};
+const testing::ProcessFolder kHistoryFolder{"history_check"};
 
 using Outcome = testing::CliOutcome;
 
-Outcome monovbi(const std::string& arguments) { return testing::run_cli(arguments, kFolder.path()); }
+Outcome monovbi_history_check(const std::string& arguments) { return testing::run_cli(arguments, kHistoryFolder.path()); }
 
-std::string reading_error(const std::string& name, const std::string& text) {
-  return testing::error_message<ScenarioError>([&] { (void)read_foreign_history(kFolder.write(name, text)); });
+std::string history_reading_error(const std::string& name, const std::string& text) {
+  return testing::error_message<ScenarioError>([&] { (void)read_foreign_history(kHistoryFolder.write(name, text)); });
 }
 
 const std::string kGood = "t,span1.mid.uz\n0,0\n0.001,1e-6\n0.002,2e-6\n0.003,3e-6\n";
 
 TEST(ForeignHistory, ReadsColumnsRenamedAndTheRateFromT) {
   const ForeignHistory h = read_foreign_history(
-      kFolder.write("renamed.csv", "# from another code\n# column w_mid = span1.mid.uz\n# column time = t\n"
+      kHistoryFolder.write("renamed.csv", "# from another code\n# column w_mid = span1.mid.uz\n# column time = t\n"
                                 "time,w_mid\n0.5,0\n0.502,1e-6\n0.504,2e-6\n"));
   ASSERT_EQ(h.channels, std::vector<std::string>{"span1.mid.uz"});
   EXPECT_NEAR(h.sample_rate_hz, 500.0, 1e-9);
   EXPECT_DOUBLE_EQ(h.t0, 0.5);
   EXPECT_DOUBLE_EQ(h.values[0][2], 2e-6);
   const ForeignHistory no_t =
-      read_foreign_history(kFolder.write("rate.csv", "# sampling_rate_hz = 200\n# t0_s = 0.1\ncar1.az\n0\n1\n"));
+      read_foreign_history(kHistoryFolder.write("rate.csv", "# sampling_rate_hz = 200\n# t0_s = 0.1\ncar1.az\n0\n1\n"));
   EXPECT_DOUBLE_EQ(no_t.sample_rate_hz, 200.0);
   EXPECT_DOUBLE_EQ(no_t.t0, 0.1);
   // Times printed with six significant digits stay on the grid.
-  EXPECT_NO_THROW(read_foreign_history(kFolder.write("rounded.csv", "t,car1.az\n0,0\n0.000333333,1\n0.000666667,2\n")));
+  EXPECT_NO_THROW(read_foreign_history(kHistoryFolder.write("rounded.csv", "t,car1.az\n0,0\n0.000333333,1\n0.000666667,2\n")));
 }
 
 // Acceptance: decreasing times, a missing column, a sampling rate not in the file, a
@@ -68,9 +68,9 @@ TEST(ForeignHistory, BadInputNamesFileAndLine) {
       {"text_cell.csv", "t,span1.mid.uz\n0,0\n0.001,abc\n", "text_cell.csv:3:", "'abc' is not a finite number"},
       {"nan_cell.csv", "t,span1.mid.uz\n0,0\n0.001,nan\n", "nan_cell.csv:3:", "'nan'"},
   };
-  EXPECT_EQ(reading_error("good.csv", kGood), "");
+  EXPECT_EQ(history_reading_error("good.csv", kGood), "");
   for (const Case& c : cases) {
-    const std::string message = reading_error(c.name, c.text);
+    const std::string message = history_reading_error(c.name, c.text);
     EXPECT_NE(message.find(c.where), std::string::npos) << c.name << ": " << message;
     EXPECT_NE(message.find(c.value), std::string::npos) << c.name << ": " << message;
     EXPECT_EQ(message.find('\n'), std::string::npos) << message;
@@ -78,15 +78,15 @@ TEST(ForeignHistory, BadInputNamesFileAndLine) {
 }
 
 TEST(ForeignHistory, BadInputExitsTwoAndWritesNothing) {
-  const fs::path out = kFolder.path() / "bad_out";
+  const fs::path out = kHistoryFolder.path() / "bad_out";
   for (const auto& [name, text] : std::vector<std::pair<std::string, std::string>>{
            {"cli_decreasing.csv", "t,span1.mid.uz\n0,0\n0.002,1\n0.001,2\n"},
            {"cli_missing.csv", "t,span1.mid.uz,car1.az\n0,0,0\n0.001,1\n"},
            {"cli_no_rate.csv", "span1.mid.uz\n0\n1\n"},
            {"cli_text.csv", "t,span1.mid.uz\n0,0\n0.001,x1\n"}}) {
     fs::remove_all(out);
-    const Outcome o = monovbi(fmt::format("validate --history {} --scenario {} --no-plot --out {}",
-                                          kFolder.write(name, text).string(), testing::scenario_path("yang-yau.toml"),
+    const Outcome o = monovbi_history_check(fmt::format("validate --history {} --scenario {} --no-plot --out {}",
+                                          kHistoryFolder.write(name, text).string(), testing::scenario_path("yang-yau.toml"),
                                           out.string()));
     EXPECT_EQ(o.exit_code, 2) << name << ": " << o.err;
     EXPECT_NE(o.err.find(name + ":"), std::string::npos) << o.err;
@@ -117,7 +117,7 @@ fs::path write_their_history(const std::string& name, int stride, double shift_s
     const auto& row = r.history.rows[i];
     text += fmt::format("{:.17g},{:.17g},{:.17g}\n", row[0] + shift_s, gain * row[uz], gain * row[az]);
   }
-  return kFolder.write(name, text);
+  return kHistoryFolder.write(name, text);
 }
 
 /// validation.csv's value of `quantity` in column `field` (simulated or relative_error).
@@ -140,8 +140,8 @@ constexpr int kSimulatedField = 5, kRelativeErrorField = 7;
 // Acceptance: a history shifted by a known Δt (6 ms, sampled at 500 Hz against our 1 kHz)
 // reports the shift to one sample.
 TEST(HistoryCheck, ReportsAKnownShiftToOneSample) {
-  const fs::path out = kFolder.path() / "shift_out";
-  const Outcome o = monovbi(fmt::format("validate --history {} --scenario {} --reference-rtol 1e-6 --no-plot --out {}",
+  const fs::path out = kHistoryFolder.path() / "shift_out";
+  const Outcome o = monovbi_history_check(fmt::format("validate --history {} --scenario {} --reference-rtol 1e-6 --no-plot --out {}",
                                         write_their_history("shifted.csv", 2, 0.006, 1.0).string(),
                                         testing::scenario_path("yang-yau.toml"), out.string()));
   EXPECT_EQ(o.exit_code, kValidationFailed) << o.err;  // 6 ms is beyond the default tolerance of one sample
@@ -152,11 +152,11 @@ TEST(HistoryCheck, ReportsAKnownShiftToOneSample) {
 
 // Acceptance: a known 2 % gain error reports 2 % on the peak and on the normalised RMS.
 TEST(HistoryCheck, ReportsAKnownGainError) {
-  const fs::path out = kFolder.path() / "gain_out";
+  const fs::path out = kHistoryFolder.path() / "gain_out";
   const fs::path history = write_their_history("gain.csv", 1, 0.0, 1.02);
   const std::string common = fmt::format("validate --history {} --scenario {} --reference-rtol 1e-6 --no-plot --out {}",
                                          history.string(), testing::scenario_path("yang-yau.toml"), out.string());
-  const Outcome o = monovbi(common);
+  const Outcome o = monovbi_history_check(common);
   EXPECT_EQ(o.exit_code, kValidationFailed) << o.err;  // beyond the default 1 %
   for (const char* channel : {"span1.mid.uz", "car1.az"}) {
     EXPECT_NEAR(csv_value(out / "validation.csv", std::string(channel) + " peak", kRelativeErrorField), 0.02, 1e-9);
@@ -165,7 +165,7 @@ TEST(HistoryCheck, ReportsAKnownGainError) {
     EXPECT_NEAR(csv_value(out / "validation.csv", std::string(channel) + " time shift", kSimulatedField), 0.0, 1e-9);
   }
   EXPECT_NE(o.out.find("+2.000 %"), std::string::npos) << o.out;
-  const Outcome tolerant = monovbi(common + " --tolerance 0.03");
+  const Outcome tolerant = monovbi_history_check(common + " --tolerance 0.03");
   EXPECT_EQ(tolerant.exit_code, 0) << tolerant.out;
   EXPECT_NE(tolerant.out.find("2 of 2 quantities pass"), std::string::npos) << tolerant.out;
 }

@@ -20,7 +20,7 @@
 namespace monovbi {
 namespace {
 
-const Scenario& jiaoxin() {
+const Scenario& jiaoxin_on_the_curve() {
   static const Scenario scenario = load_scenario(testing::scenario_path("jiaoxin.toml"), {});
   return scenario;
 }
@@ -40,7 +40,7 @@ Eigen::Vector3d global(const Bridge& bridge, double s, const SectionPoint& point
 // station, as its resultant: to round-off. Along the chord's normal it was off by up to
 // h/(2R) = 3.3e-3.
 TEST(LoadsOnACurve, ATyresLoadActsAlongTheCurvesNormalAtItsStation) {
-  const Bridge bridge(jiaoxin().bridge);
+  const Bridge bridge(jiaoxin_on_the_curve().bridge);
   const std::vector<SectionPoint> points{bridge.running_surface(), bridge.side_surface(Side::left, 0.3),
                                          bridge.side_surface(Side::right, 1.1),
                                          bridge.axis_point(27.5, AxisDirection::lateral),
@@ -60,7 +60,7 @@ TEST(LoadsOnACurve, ATyresLoadActsAlongTheCurvesNormalAtItsStation) {
 // direction into the chord's frame without the offsets would leave a moment 2·b·(h/2R) per
 // newton about the vertical (b the half-width).
 TEST(LoadsOnACurve, APairOfOpposedGuideTyresPutsNothingOnTheNodes) {
-  const Bridge bridge(jiaoxin().bridge);
+  const Bridge bridge(jiaoxin_on_the_curve().bridge);
   for (double s : kStations) {
     Vector f = Vector::Zero(bridge.full_dofs());
     bridge.add_nodal_load(s, bridge.side_surface(Side::left, 0.6), -1.0, 0.0, f);
@@ -109,7 +109,7 @@ double cross(const Eigen::Vector2d& a, const Eigen::Vector2d& b) { return a.x() 
 // the chord's normal it was up to 3.2e-3 per newton. The chords put the load at most the
 // sagitta h²/(8R) = 0.83 mm off the arc, a moment arm of 0.83e-3/L per newton.
 TEST(LoadsOnACurve, BearingsTakeTheSpansPlanStaticsOfALateralLoad) {
-  const Bridge bridge(jiaoxin().bridge);
+  const Bridge bridge(jiaoxin_on_the_curve().bridge);
   const double start = bridge.span_start(1), end = bridge.span_start(2), L = end - start;
   const double h = L / bridge.elements_per_span();
   const double sagitta = h * h / (8 * radius(bridge)), tolerance = 2 * sagitta / L;
@@ -131,7 +131,7 @@ TEST(LoadsOnACurve, BearingsTakeTheSpansPlanStaticsOfALateralLoad) {
 // by component in that frame. The force to round-off; the moment to the arm of the chord's
 // sagitta (the section's centroid is on the chord).
 TEST(LoadsOnACurve, SectionForcesBalanceThePartBehindInTheTracksFrame) {
-  const Bridge bridge(jiaoxin().bridge);
+  const Bridge bridge(jiaoxin_on_the_curve().bridge);
   const double start = bridge.span_start(1), L = bridge.span_start(2) - start, at = 0.437;
   const double h = L / bridge.elements_per_span();
   const double sagitta = h * h / (8 * radius(bridge));

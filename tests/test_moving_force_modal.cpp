@@ -19,7 +19,7 @@ namespace fryba = closed_forms::fryba;
 
 // Frýba's beam and force (scenarios/fryba.toml), undamped.
 const mfm::Beam beam{fryba::L, fryba::EI, fryba::m};
-constexpr double P = 56407.5;
+constexpr double kForce = 56407.5;
 
 std::vector<double> grid(double t_end, int intervals) {
   std::vector<double> t(intervals + 1);
@@ -33,9 +33,9 @@ std::vector<double> grid(double t_end, int intervals) {
 TEST(MovingForceModal, ConstantSpeedMatchesFrybaSeries) {
   for (const double alpha : {0.1, 0.5, 1.0}) {
     const double v = alpha * 2 * fryba::f1 * fryba::L, crossing = fryba::L / v;
-    const auto w = mfm::midspan_deflection(beam, P, [v](double t) { return mfm::uniform_station(v, 0.0, t); },
+    const auto w = mfm::midspan_deflection(beam, kForce, [v](double t) { return mfm::uniform_station(v, 0.0, t); },
                                            grid(crossing, 4000));
-    const double peak = -*std::min_element(w.begin(), w.end()) / mfm::static_midspan(beam, P);
+    const double peak = -*std::min_element(w.begin(), w.end()) / mfm::static_midspan(beam, kForce);
     EXPECT_NEAR(peak / fryba::fryba_daf(alpha), 1.0, 1e-3) << "alpha " << alpha << ": " << peak;
   }
 }
@@ -51,8 +51,8 @@ TEST(MovingForceModal, ForceStoppingAtMidSpanSettlesOnStaticDeflection) {
   const double v0 = 20.0, a = -16.0;
   ASSERT_DOUBLE_EQ(mfm::uniform_station(v0, a, 100.0), 12.5);
   const auto t = grid(15.0, 15000);
-  const auto w = mfm::midspan_deflection(damped, P, [&](double s) { return mfm::uniform_station(v0, a, s); }, t);
-  const double stat = mfm::static_midspan(beam, P);
+  const auto w = mfm::midspan_deflection(damped, kForce, [&](double s) { return mfm::uniform_station(v0, a, s); }, t);
+  const double stat = mfm::static_midspan(beam, kForce);
   double worst = 0.0;
   for (std::size_t i = 0; i < t.size(); ++i)
     if (t[i] >= 14.0) worst = std::max(worst, std::abs(w[i] / -stat - 1.0));
@@ -73,11 +73,11 @@ TEST(MovingForceModal, QuadratureConverges) {
   const auto station = [&](double s) { return mfm::uniform_station(v0, a, s); };
   const auto t = grid(1.0, 2000);
   const double tol = 1e-9;
-  const auto w1 = mfm::midspan_deflection(beam, P, station, t, tol);
-  const auto w2 = mfm::midspan_deflection(beam, P, station, t, tol / 2);
+  const auto w1 = mfm::midspan_deflection(beam, kForce, station, t, tol);
+  const auto w2 = mfm::midspan_deflection(beam, kForce, station, t, tol / 2);
   double worst = 0.0;
   for (std::size_t i = 0; i < t.size(); ++i) worst = std::max(worst, std::abs(w1[i] - w2[i]));
-  EXPECT_LT(worst / mfm::static_midspan(beam, P), 10 * tol);
+  EXPECT_LT(worst / mfm::static_midspan(beam, kForce), 10 * tol);
 }
 
 }  // namespace

@@ -50,7 +50,7 @@ Trajectory run(const IntegratorOptions& options, SecondOrderSystem& system, cons
   return h;
 }
 
-IntegratorOptions options_for(const std::string& name, double dt) {
+IntegratorOptions newmark_options(const std::string& name, double dt) {
   IntegratorOptions options;
   options.name = name;
   options.dt = dt;
@@ -241,14 +241,14 @@ TEST(KluSolver, IsMovableAndChecksItsCallOrder) {
 TEST(NewmarkFamily, NewmarkAverageAccelerationIsSecondOrder) {
   // Newmark β = ¼, γ = ½: max error in u over [0, 2] s falls 4× per halving of Δt
   // (observed order 2 ± 0.1 for Δt = 1e-2 … 1.25e-3).
-  expect_second_order(options_for("newmark", 0.0));
+  expect_second_order(newmark_options("newmark", 0.0));
 }
 
 TEST(NewmarkFamily, GeneralizedAlphaIsSecondOrder) {
   // Chung & Hulbert's generalized-α is second-order for every ρ∞ (here 0.8 and 0.5),
   // with a₀ from the equations of motion.
   for (double rho : {0.8, 0.5}) {
-    IntegratorOptions options = options_for("generalized-alpha", 0.0);
+    IntegratorOptions options = newmark_options("generalized-alpha", 0.0);
     options.rho_inf = rho;
     SCOPED_TRACE(rho);
     expect_second_order(options);
@@ -258,7 +258,7 @@ TEST(NewmarkFamily, GeneralizedAlphaIsSecondOrder) {
 TEST(NewmarkFamily, StaggeredNewmarkIsSecondOrderWhenConverged) {
   // The staggered scheme iterated to a coupling tolerance of 1e-12 is Newmark's solution,
   // hence second order too.
-  IntegratorOptions options = options_for("newmark-staggered", 0.0);
+  IntegratorOptions options = newmark_options("newmark-staggered", 0.0);
   options.coupling_tolerance = 1e-12;
   expect_second_order(options);
 }
@@ -273,10 +273,10 @@ TEST(NewmarkFamily, StaggeredConvergesToMonolithicNewmark) {
   TwoMassChain chain;
   const std::vector<double> times = uniform_times(2.0, 0.01);
   const Trajectory monolithic =
-      run(options_for("newmark", 1e-2), chain, chain_u0(), chain_v0(), times);
+      run(newmark_options("newmark", 1e-2), chain, chain_u0(), chain_v0(), times);
   std::vector<double> differences;
   for (double tolerance : {1e-4, 1e-8}) {
-    IntegratorOptions options = options_for("newmark-staggered", 1e-2);
+    IntegratorOptions options = newmark_options("newmark-staggered", 1e-2);
     options.coupling_tolerance = tolerance;
     const Trajectory staggered = run(options, chain, chain_u0(), chain_v0(), times);
     differences.push_back(relative_difference(staggered, monolithic));
@@ -289,7 +289,7 @@ TEST(NewmarkFamily, StaggeredReportsCouplingThatDoesNotConverge) {
   // Two sweeps cannot bring successive iterates within 1e-15 of each other: the first step
   // fails with COUPLING_NOT_CONVERGED, at its end time, naming a subsystem.
   TwoMassChain chain;
-  IntegratorOptions options = options_for("newmark-staggered", 1e-2);
+  IntegratorOptions options = newmark_options("newmark-staggered", 1e-2);
   options.coupling_tolerance = 1e-15;
   options.max_coupling_iterations = 2;
   try {
@@ -311,21 +311,21 @@ TEST(NewmarkFamily, NewtonConvergesOnANonlinearSystem) {
   ChainWithSpring system = cubic_chain();
   const std::vector<double> times = uniform_times(2.0, 0.01);
   const Trajectory reference =
-      run(options_for("newmark", 1e-2 / 128), system, chain_u0(), chain_v0(), times);
+      run(newmark_options("newmark", 1e-2 / 128), system, chain_u0(), chain_v0(), times);
   std::vector<double> errors;
   for (double dt : {1e-2, 5e-3, 2.5e-3}) {
-    const Trajectory h = run(options_for("newmark", dt), system, chain_u0(), chain_v0(), times);
+    const Trajectory h = run(newmark_options("newmark", dt), system, chain_u0(), chain_v0(), times);
     EXPECT_GT(h.counters.nonlinear_iterations, 2 * h.counters.steps);
     errors.push_back(relative_difference(h, reference));
   }
   for (std::size_t i = 0; i + 1 < errors.size(); ++i)
     EXPECT_NEAR(std::log2(errors[i] / errors[i + 1]), 2.0, 0.1);
 
-  IntegratorOptions options = options_for("newmark-staggered", 1e-2);
+  IntegratorOptions options = newmark_options("newmark-staggered", 1e-2);
   options.coupling_tolerance = 1e-8;
   const Trajectory staggered = run(options, system, chain_u0(), chain_v0(), times);
   const Trajectory monolithic =
-      run(options_for("newmark", 1e-2), system, chain_u0(), chain_v0(), times);
+      run(newmark_options("newmark", 1e-2), system, chain_u0(), chain_v0(), times);
   EXPECT_LT(relative_difference(staggered, monolithic), 10.0 * options.coupling_tolerance);
 }
 
@@ -338,7 +338,7 @@ TEST(NewmarkFamily, NewtonFollowsAUnilateralStop) {
   ChainWithSpring system = chain_with_stop();
   const double dt = 2.5e-3;
   const Trajectory h =
-      run(options_for("newmark", dt), system, chain_u0(), chain_v0(), uniform_times(2.0, dt));
+      run(newmark_options("newmark", dt), system, chain_u0(), chain_v0(), uniform_times(2.0, dt));
   EXPECT_GT(h.counters.jacobian_evaluations, h.counters.steps);
 
   double deepest = 0.0, a_max = 0.0;
@@ -364,7 +364,7 @@ TEST(NewmarkFamily, AverageAccelerationConservesEnergy) {
   // arithmetic: over 10⁴ steps it drifts by less than 1e-12 relative.
   TwoMassChain chain = free_undamped_chain();
   const Trajectory h =
-      run(options_for("newmark", 1e-3), chain, chain_u0(), chain_v0(), uniform_times(10.0, 0.01));
+      run(newmark_options("newmark", 1e-3), chain, chain_u0(), chain_v0(), uniform_times(10.0, 0.01));
   ASSERT_EQ(h.counters.steps, 10000);
   const double initial = mechanical_energy(chain, h.u.front(), h.v.front());
   double drift = 0.0;
@@ -380,7 +380,7 @@ TEST(NewmarkFamily, GeneralizedAlphaDissipatesEnergy) {
   const double initial = mechanical_energy(chain, chain_u0(), chain_v0());
   std::vector<double> final_energies;
   for (double rho : {0.8, 0.5}) {
-    IntegratorOptions options = options_for("generalized-alpha", 1e-2);
+    IntegratorOptions options = newmark_options("generalized-alpha", 1e-2);
     options.rho_inf = rho;
     const Trajectory h = run(options, chain, chain_u0(), chain_v0(), uniform_times(100.0, 0.1));
     ASSERT_EQ(h.counters.steps, 10000);
@@ -402,7 +402,7 @@ TEST(NewmarkFamily, CountersOfMonolithicNewmark) {
   // residual per iteration plus one per output for the reported accelerations.
   TwoMassChain chain;
   const Trajectory h =
-      run(options_for("newmark", 1e-3), chain, chain_u0(), chain_v0(), uniform_times(1.0, 0.01));
+      run(newmark_options("newmark", 1e-3), chain, chain_u0(), chain_v0(), uniform_times(1.0, 0.01));
   const SolverCounters& c = h.counters;
   EXPECT_EQ(c.steps, 1000);
   EXPECT_EQ(c.symbolic_analyses, 1);
@@ -419,7 +419,7 @@ TEST(NewmarkFamily, CountersOfStaggeredNewmark) {
   // every sweep evaluates the residual once per subsystem, and at least two sweeps are
   // compared per step.
   TwoMassChain chain;
-  const Trajectory h = run(options_for("newmark-staggered", 1e-3), chain, chain_u0(), chain_v0(),
+  const Trajectory h = run(newmark_options("newmark-staggered", 1e-3), chain, chain_u0(), chain_v0(),
                            uniform_times(1.0, 0.01));
   const SolverCounters& c = h.counters;
   EXPECT_EQ(c.steps, 1000);
@@ -437,7 +437,7 @@ TEST(NewmarkFamily, EveryOutputTimeIsAStepPoint) {
   TwoMassChain chain;
   const std::vector<double> times{0.0, 0.003, 0.010, 0.0125};
   for (const char* name : {"newmark", "generalized-alpha", "newmark-staggered"}) {
-    const Trajectory h = run(options_for(name, 1e-3), chain, chain_u0(), chain_v0(), times);
+    const Trajectory h = run(newmark_options(name, 1e-3), chain, chain_u0(), chain_v0(), times);
     EXPECT_EQ(h.counters.steps, 13) << name;
     ASSERT_EQ(h.t, times) << name;
     for (std::size_t k = 0; k < h.t.size(); ++k) {
@@ -452,13 +452,13 @@ TEST(NewmarkFamily, RejectsInvalidArguments) {
   // Non-increasing output times, a wrong initial size and ρ∞ outside [0, 1] are refused
   // before any step is taken.
   TwoMassChain chain;
-  const auto newmark = make_integrator(options_for("newmark", 1e-3));
+  const auto newmark = make_integrator(newmark_options("newmark", 1e-3));
   const Observer ignore = [](double, const Vector&, const Vector&, const Vector&) {};
   EXPECT_THROW(newmark->integrate(chain, chain_u0(), chain_v0(), {0.0, 0.1, 0.1}, ignore),
                std::invalid_argument);
   EXPECT_THROW(newmark->integrate(chain, Vector::Zero(3), chain_v0(), {0.0, 0.1}, ignore),
                std::invalid_argument);
-  IntegratorOptions options = options_for("generalized-alpha", 1e-3);
+  IntegratorOptions options = newmark_options("generalized-alpha", 1e-3);
   options.rho_inf = 1.5;
   EXPECT_THROW(make_integrator(options), std::invalid_argument);
 }

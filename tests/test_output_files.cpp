@@ -106,7 +106,7 @@ TEST(ColumnUnits, ABrakingTrainsColumnsHaveThem) {
 }
 
 /// A fresh folder for one test's runs in this process.
-fs::path scratch(const std::string& name) { return testing::fresh_dir("output_files", name); }
+fs::path output_scratch(const std::string& name) { return testing::fresh_dir("output_files", name); }
 
 // One car on the straight, level viaduct, smooth: many readings are exactly zero (the lateral
 // ones, the longitudinal reactions of a level bridge).
@@ -128,7 +128,7 @@ bool has_negative_zero(const std::string& csv) {
 }
 
 TEST(CsvFiles, ZerosAreWrittenWithoutASign) {
-  const fs::path dir = scratch("zeros");
+  const fs::path dir = output_scratch("zeros");
   const auto o = testing::run_cli(kStraightRun + " --out " + (dir / "out").string(), dir);
   ASSERT_EQ(o.exit_code, 0) << o.err;
   for (const char* file : {"history.csv", "tyres.csv"}) {
@@ -143,7 +143,7 @@ TEST(CsvFiles, ZerosAreWrittenWithoutASign) {
 // history.csv, and the tyres' extremes still in summary.json, whose column_units no longer
 // names tyres.csv.
 TEST(CsvFiles, TyresCanBeLeftOut) {
-  const fs::path dir = scratch("no-tyres"), out = dir / "out";
+  const fs::path dir = output_scratch("no-tyres"), out = dir / "out";
   const auto with = testing::run_cli(kStraightRun + " --out " + out.string(), dir);
   ASSERT_EQ(with.exit_code, 0) << with.err;
   ASSERT_TRUE(fs::exists(out / "tyres.csv"));
@@ -163,7 +163,7 @@ TEST(CsvFiles, TyresCanBeLeftOut) {
 // output.history = "peaks" with output.tyres = false: summary.json alone, its peaks the same
 // as the full run's; an earlier run's CSV files in the folder are removed.
 TEST(CsvFiles, PeaksAloneLeaveOnlyTheSummary) {
-  const fs::path dir = scratch("peaks"), out = dir / "out";
+  const fs::path dir = output_scratch("peaks"), out = dir / "out";
   const auto full = testing::run_cli(kStraightRun + " --out " + out.string(), dir);
   ASSERT_EQ(full.exit_code, 0) << full.err;
   const auto peaks_of_full = nlohmann::json::parse(std::ifstream(out / "summary.json"))["bridge"];

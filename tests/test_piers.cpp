@@ -26,7 +26,7 @@ SectionProperties pier_section(double stiffening = 1.0) {
   return s;
 }
 
-BridgeSpec viaduct(int spans, double radius, bool piers, double stiffening = 1.0) {
+BridgeSpec viaduct_spec(int spans, double radius, bool piers, double stiffening = 1.0) {
   BridgeSpec spec;
   spec.spans.assign(spans, 20.0);
   spec.elements_per_span = 10;
@@ -87,7 +87,7 @@ Vector point_load(const Bridge& bridge, double s, AxisDirection direction, doubl
 // balance a vertical and a lateral point load anywhere on a curved, canted viaduct,
 // including a load right above a bearing.
 TEST(Piers, SupportForcesBalanceTheLoads) {
-  const Bridge bridge(viaduct(3, 150.0, true));
+  const Bridge bridge(viaduct_spec(3, 150.0, true));
   for (double s : {7.0, 20.0, 33.3, 45.0}) {
     const Vector u = solve(bridge, point_load(bridge, s, AxisDirection::vertical, -1e5));
     const Eigen::Vector3d reaction = foundation_force(bridge, u);
@@ -102,7 +102,7 @@ TEST(Piers, SupportForcesBalanceTheLoads) {
 // pier 1 is an expansion bearing, sends nothing into that pier's base, and the girder end
 // moves relative to the pier top. With a fixed bearing there, the pier takes a share.
 TEST(Piers, ExpansionBearingTransmitsNoLongitudinalForce) {
-  auto spec = viaduct(2, 1e12, true);
+  auto spec = viaduct_spec(2, 1e12, true);
   const auto pull = [](const Bridge& bridge) {
     // A longitudinal force at the girder's mid-span node of span 1, through its ux unknown.
     Vector f = Vector::Zero(bridge.unknowns());
@@ -126,8 +126,8 @@ TEST(Piers, ExpansionBearingTransmitsNoLongitudinalForce) {
 // Piers made 10⁶ times stiffer than concrete converge to the rigid supports: the girder's
 // first vertical and lateral frequencies approach the rigid-support values.
 TEST(Piers, StiffPiersApproachRigidSupports) {
-  const auto rigid = modal_analysis(Bridge(viaduct(3, 150.0, false)), 6);
-  const auto stiff = modal_analysis(Bridge(viaduct(3, 150.0, true, 1e6)), 12);
+  const auto rigid = modal_analysis(Bridge(viaduct_spec(3, 150.0, false)), 6);
+  const auto stiff = modal_analysis(Bridge(viaduct_spec(3, 150.0, true, 1e6)), 12);
   auto first = [](const std::vector<Mode>& modes, ModeKind kind) {
     for (const Mode& m : modes)
       if (m.kind == kind) return m.frequency_hz;
@@ -139,7 +139,7 @@ TEST(Piers, StiffPiersApproachRigidSupports) {
 
 // Real piers add their own modes, classified as such, and soften the lateral girder modes.
 TEST(Piers, PierModesAreClassified) {
-  const Bridge bridge(viaduct(3, 150.0, true));
+  const Bridge bridge(viaduct_spec(3, 150.0, true));
   const auto modes = modal_analysis(bridge, 30);
   bool found_pier = false;
   for (const Mode& m : modes) {
@@ -151,7 +151,7 @@ TEST(Piers, PierModesAreClassified) {
 }
 
 TEST(Piers, BothEndsOnExpansionBearingsIsRejected) {
-  auto spec = viaduct(2, 150.0, true);
+  auto spec = viaduct_spec(2, 150.0, true);
   spec.supports.span_start = spec.supports.span_end = BearingType::expansion;
   EXPECT_THROW(Bridge{spec}, std::invalid_argument);
 }

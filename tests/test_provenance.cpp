@@ -21,7 +21,7 @@ using namespace monovbi;
 namespace support = monovbi::testing;
 using support::read_text;
 
-const std::string kScenario = std::string(MONOVBI_SOURCE_DIR) + "/scenarios/yang-yau.toml";
+const std::string kYangYau = std::string(MONOVBI_SOURCE_DIR) + "/scenarios/yang-yau.toml";
 
 fs::path fresh_dir(const std::string& name) { return support::fresh_dir("provenance", name); }
 
@@ -42,7 +42,7 @@ TEST(Provenance, FnvOfKnownStrings) {
 
 TEST(Provenance, RunRecordsOverridesScenarioHashAndSettings) {
   const fs::path dir = fresh_dir("run");
-  const support::CliOutcome o = monovbi_in(dir, "run " + kScenario + " --solver newmark-staggered " + kQuick +
+  const support::CliOutcome o = monovbi_in(dir, "run " + kYangYau + " --solver newmark-staggered " + kQuick +
                                         " --set solver.coupling_tolerance=1e-5 --quiet --out results");
   ASSERT_EQ(o.exit_code, 0) << o.err;
   const auto summary = nlohmann::json::parse(read_text(dir / "results" / "summary.json"));
@@ -50,8 +50,8 @@ TEST(Provenance, RunRecordsOverridesScenarioHashAndSettings) {
   const auto& p = summary["provenance"];
   EXPECT_EQ(p["version"], std::string(program_version()));
   EXPECT_EQ(p["commit"], std::string(source_commit()));
-  EXPECT_EQ(p["scenario_file"], kScenario);
-  EXPECT_EQ(p["scenario_fnv1a64"], fnv1a64_hex(read_text(kScenario)));
+  EXPECT_EQ(p["scenario_file"], kYangYau);
+  EXPECT_EQ(p["scenario_fnv1a64"], fnv1a64_hex(read_text(kYangYau)));
   EXPECT_EQ(p["overrides"], nlohmann::json({"solver.dt=1e-3", "output.rate=250.0", "solver.coupling_tolerance=1e-5",
                                             "solver.name=\"newmark-staggered\""}));
   EXPECT_EQ(p["solver"]["name"], "newmark-staggered");
@@ -65,7 +65,7 @@ TEST(Provenance, RunRecordsOverridesScenarioHashAndSettings) {
 
 TEST(Provenance, AdaptiveSolverAndReducedBridgeRecordTheirSettings) {
   const fs::path dir = fresh_dir("ida");
-  const support::CliOutcome o = monovbi_in(dir, "run " + kScenario + " --solver ida --set solver.rtol=1e-3 --set output.rate=250.0"
+  const support::CliOutcome o = monovbi_in(dir, "run " + kYangYau + " --solver ida --set solver.rtol=1e-3 --set output.rate=250.0"
                                     " --set bridge.reduction=modal --quiet --out results");
   ASSERT_EQ(o.exit_code, 0) << o.err;
   const auto p = nlohmann::json::parse(read_text(dir / "results" / "summary.json"))["provenance"];
@@ -89,14 +89,14 @@ TEST(Provenance, VersionFlagPrintsVersionAndCommit) {
 
 TEST(DefaultOutputFolders, RunModesAndIrregularityEachWriteTheirOwn) {
   const fs::path dir = fresh_dir("defaults");
-  const support::CliOutcome run = monovbi_in(dir, "run " + kScenario + " --solver newmark " + kQuick + " --quiet");
+  const support::CliOutcome run = monovbi_in(dir, "run " + kYangYau + " --solver newmark " + kQuick + " --quiet");
   ASSERT_EQ(run.exit_code, 0) << run.err;
-  const support::CliOutcome modes = monovbi_in(dir, "modes " + kScenario + " --count 3");
+  const support::CliOutcome modes = monovbi_in(dir, "modes " + kYangYau + " --count 3");
   ASSERT_EQ(modes.exit_code, 0) << modes.err;
-  const support::CliOutcome vehicle = monovbi_in(dir, "modes " + kScenario + " --vehicle");
+  const support::CliOutcome vehicle = monovbi_in(dir, "modes " + kYangYau + " --vehicle");
   ASSERT_EQ(vehicle.exit_code, 0) << vehicle.err;
   const support::CliOutcome irregularity =
-      monovbi_in(dir, "irregularity " + kScenario + " --set irregularity.vertical=iso-a --no-plot");
+      monovbi_in(dir, "irregularity " + kYangYau + " --set irregularity.vertical=iso-a --no-plot");
   ASSERT_EQ(irregularity.exit_code, 0) << irregularity.err;
 
   const fs::path results = dir / "out" / "yang-yau";

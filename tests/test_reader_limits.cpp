@@ -27,7 +27,7 @@ namespace {
 namespace fs = std::filesystem;
 
 // The line numbers the messages give are this text's.
-const std::string kScenario = testing::toml_text::sprung_mass_on_a_span(8, "1.196e9");
+const std::string kOneSpan = testing::toml_text::sprung_mass_on_a_span(8, "1.196e9");
 
 fs::path write(const std::string& name, const std::string& text) {
   return testing::write_temp_file("limits", name, text);
@@ -65,56 +65,56 @@ std::string scenario_error(const std::string& text, const std::vector<Override>&
 }
 
 TEST(ScenarioReader, RefusesNonFiniteNumbers) {
-  expect_parts(scenario_error(replaced(kScenario, "A = 2.0", "A = inf")), {"bridge.section.A = inf", "finite"});
-  expect_parts(scenario_error(replaced(kScenario, "A = 2.0", "A = -inf")), {"bridge.section.A = -inf", "finite"});
-  expect_parts(scenario_error(replaced(kScenario, "spans = [25.0]", "spans = [25.0, nan]")), {"bridge.spans", "finite"});
-  expect_parts(scenario_error(kScenario + "[output]\nrate = nan\n"), {"output.rate = nan", "finite"});
-  expect_parts(scenario_error(kScenario, {parse_override("vehicle.mass=nan")}), {"(--set)", "vehicle.mass = nan"});
+  expect_parts(scenario_error(replaced(kOneSpan, "A = 2.0", "A = inf")), {"bridge.section.A = inf", "finite"});
+  expect_parts(scenario_error(replaced(kOneSpan, "A = 2.0", "A = -inf")), {"bridge.section.A = -inf", "finite"});
+  expect_parts(scenario_error(replaced(kOneSpan, "spans = [25.0]", "spans = [25.0, nan]")), {"bridge.spans", "finite"});
+  expect_parts(scenario_error(kOneSpan + "[output]\nrate = nan\n"), {"output.rate = nan", "finite"});
+  expect_parts(scenario_error(kOneSpan, {parse_override("vehicle.mass=nan")}), {"(--set)", "vehicle.mass = nan"});
 }
 
 TEST(ScenarioReader, RefusesNegativeCounts) {
-  expect_parts(scenario_error(replaced(kScenario, "elements_per_span = 8", "elements_per_span = -8")),
+  expect_parts(scenario_error(replaced(kOneSpan, "elements_per_span = 8", "elements_per_span = -8")),
                {"bridge.elements_per_span = -8"});
-  expect_parts(scenario_error(kScenario + "[irregularity]\nvertical = \"irregularity-2\"\ncomponents = -1\n"),
+  expect_parts(scenario_error(kOneSpan + "[irregularity]\nvertical = \"irregularity-2\"\ncomponents = -1\n"),
                {"irregularity.components = -1"});
-  expect_parts(scenario_error(kScenario + "max_steps = -1\n"), {"solver.max_steps = -1"});
-  expect_parts(scenario_error(kScenario, {parse_override("solver.max_order=-2")}), {"solver.max_order = -2"});
+  expect_parts(scenario_error(kOneSpan + "max_steps = -1\n"), {"solver.max_steps = -1"});
+  expect_parts(scenario_error(kOneSpan, {parse_override("solver.max_order=-2")}), {"solver.max_order = -2"});
 }
 
 TEST(ScenarioReader, RefusesEmptyArrays) {
-  expect_parts(scenario_error(replaced(kScenario, "spans = [25.0]", "spans = []")), {"bridge.spans"});
-  expect_parts(scenario_error(kScenario + "[bridge.damping]\nratio = 0.02\nfrequencies = []\n"),
+  expect_parts(scenario_error(replaced(kOneSpan, "spans = [25.0]", "spans = []")), {"bridge.spans"});
+  expect_parts(scenario_error(kOneSpan + "[bridge.damping]\nratio = 0.02\nfrequencies = []\n"),
                {"bridge.damping.frequencies"});
-  expect_parts(scenario_error(kScenario, {parse_override("bridge.spans=[]")}), {"(--set)", "bridge.spans"});
+  expect_parts(scenario_error(kOneSpan, {parse_override("bridge.spans=[]")}), {"(--set)", "bridge.spans"});
 }
 
 TEST(ScenarioReader, NamesTablesAndValuesOfTheWrongKind) {
-  expect_parts(scenario_error(replaced(kScenario, "speed_kmh = 100.0\n", "") + "[vehicle.speed_kmh]\nv = 1\n"),
+  expect_parts(scenario_error(replaced(kOneSpan, "speed_kmh = 100.0\n", "") + "[vehicle.speed_kmh]\nv = 1\n"),
                {"s.toml:", "vehicle.speed_kmh = {…}: expected a number (km/h), not a table"});
-  expect_parts(scenario_error("solver = 3\n" + replaced(kScenario, "[solver]\nname = \"newmark\"\n", "")),
+  expect_parts(scenario_error("solver = 3\n" + replaced(kOneSpan, "[solver]\nname = \"newmark\"\n", "")),
                {"s.toml:1: solver = 3: expected a table ([solver])"});
-  expect_parts(scenario_error(kScenario, {parse_override("vehicle=3")}), {"(--set)", "vehicle = 3: expected a table"});
+  expect_parts(scenario_error(kOneSpan, {parse_override("vehicle=3")}), {"(--set)", "vehicle = 3: expected a table"});
 }
 
 TEST(ScenarioReader, NamesUnknownKeysWithTheirLineAndTheKeyMeant) {
-  expect_parts(scenario_error(kScenario + "[vehicel]\nspeed = 3.0\n"),
+  expect_parts(scenario_error(kOneSpan + "[vehicel]\nspeed = 3.0\n"),
                {"s.toml:20: vehicel.speed = 3.0: unknown key (did you mean vehicle.speed?)"});
-  expect_parts(scenario_error(kScenario + "[outptu]\n"), {"s.toml:19: outptu = {…}: unknown key"});
-  expect_parts(scenario_error("\"bridge.spans\" = [1.0]\n" + kScenario), {"s.toml:1: bridge.spans = [ 1.0 ]: unknown key"});
-  expect_parts(scenario_error(kScenario, {parse_override("vehicle.stifness=3.0")}),
+  expect_parts(scenario_error(kOneSpan + "[outptu]\n"), {"s.toml:19: outptu = {…}: unknown key"});
+  expect_parts(scenario_error("\"bridge.spans\" = [1.0]\n" + kOneSpan), {"s.toml:1: bridge.spans = [ 1.0 ]: unknown key"});
+  expect_parts(scenario_error(kOneSpan, {parse_override("vehicle.stifness=3.0")}),
                {"(--set): vehicle.stifness = 3.0: unknown key (did you mean vehicle.stiffness?)"});
 }
 
 TEST(ScenarioReader, ReportsAnUnknownKeyOfATableReadBeforeABadValueOfALaterOne) {
-  const std::string text = replaced(replaced(kScenario, "stiffness = 1.595e6\n", "stiffness = 1.595e6\ndampng = 1.0\n"),
+  const std::string text = replaced(replaced(kOneSpan, "stiffness = 1.595e6\n", "stiffness = 1.595e6\ndampng = 1.0\n"),
                                     "name = \"newmark\"", "name = \"newmark\"\ndt = -1.0");
   expect_parts(scenario_error(text), {"s.toml:17: vehicle.dampng = 1.0: unknown key (did you mean vehicle.damping?)"});
-  expect_parts(scenario_error("nmae = \"x\"\n" + replaced(kScenario, "E = 2.87e9", "E = -1.0")),
+  expect_parts(scenario_error("nmae = \"x\"\n" + replaced(kOneSpan, "E = 2.87e9", "E = -1.0")),
                {"s.toml:1: nmae = \"x\": unknown key (did you mean name?)"});
 }
 
 TEST(ScenarioReader, KeyGivenTwiceIsASyntaxErrorWithItsLine) {
-  expect_parts(scenario_error(replaced(kScenario, "mass = 5750.0\n", "mass = 5750.0\nmass = 1.0\n")), {"s.toml:16:"});
+  expect_parts(scenario_error(replaced(kOneSpan, "mass = 5750.0\n", "mass = 5750.0\nmass = 1.0\n")), {"s.toml:16:"});
 }
 
 TEST(OverrideReader, RefusesMalformedKeys) {
@@ -130,19 +130,19 @@ TEST(ScenarioLimits, RefuseWhatWouldExhaustTheMachineWithAnEstimate) {
   std::string spans = "spans = [25.0";
   for (int i = 1; i < 200; ++i) spans += ", 25.0";
   spans += "]";
-  expect_parts(scenario_error(replaced(replaced(kScenario, "spans = [25.0]", spans), "elements_per_span = 8",
+  expect_parts(scenario_error(replaced(replaced(kOneSpan, "spans = [25.0]", spans), "elements_per_span = 8",
                                        "elements_per_span = 1000")),
                {"bridge.elements_per_span = 1000", "1200006 bridge unknowns", "more than the 1000000", "GiB of memory"});
-  expect_parts(scenario_error(kScenario + "[output]\nrate = 100000.0\nduration = 200.0\n"),
+  expect_parts(scenario_error(kOneSpan + "[output]\nrate = 100000.0\nduration = 200.0\n"),
                {"output.duration = 200", "20000001 history rows", "GiB of memory", "--force"});
-  expect_parts(scenario_error(kScenario + "[output]\nrate = 2e7\n"), {"output.rate = 20000000", "history rows"});
-  expect_parts(scenario_error(kScenario + "[irregularity]\nvertical = \"irregularity-2\"\nwavelength_min = 0.001\n"
+  expect_parts(scenario_error(kOneSpan + "[output]\nrate = 2e7\n"), {"output.rate = 20000000", "history rows"});
+  expect_parts(scenario_error(kOneSpan + "[irregularity]\nvertical = \"irregularity-2\"\nwavelength_min = 0.001\n"
                                           "components = 1000000\n"),
                {"irregularity.components = 1000000", "terms (limit 1e+10)"});
 }
 
 TEST(ScenarioLimits, ForceLiftsTheRowLimitOnly) {
-  const fs::path file = write("s.toml", kScenario + "[output]\nrate = 100000.0\nduration = 200.0\n");
+  const fs::path file = write("s.toml", kOneSpan + "[output]\nrate = 100000.0\nduration = 200.0\n");
   EXPECT_NO_THROW((void)load_scenario(file, {}, true));
 }
 
@@ -169,7 +169,7 @@ TEST(ScenarioLimits, EveryShippedFileIsWithinThem) {
 // ---- sweep
 
 std::string sweep_error(const std::string& text) {
-  write("base.toml", kScenario);
+  write("base.toml", kOneSpan);
   const fs::path file = write("sweep.toml", "scenario = \"base.toml\"\n" + text);
   return message_of([&] { (void)load_sweep(file); });
 }

@@ -32,7 +32,7 @@ std::shared_ptr<const Alignment> canted_arc() {
   return std::make_shared<const Alignment>(Alignment::circular_arc(40.0, 150.0, CurveDirection::right, 0.12));
 }
 
-std::shared_ptr<const Alignment> straight() { return std::make_shared<const Alignment>(Alignment::straight(40.0)); }
+std::shared_ptr<const Alignment> straight_track() { return std::make_shared<const Alignment>(Alignment::straight(40.0)); }
 
 /// One car (a head car) on a rigid or flexible track.
 CoupledSystem one_car(std::shared_ptr<const Bridge> bridge, bool rigid, double aligning = -1.0) {
@@ -56,7 +56,7 @@ Index bogie_dof(int bogie, int dof, const CoupledSystem& system) {
 // Eight running tyres per car, each with its own slip; a bogie moving sideways at ẏ slips
 // every tyre by ẏ/v, and a yawed bogie by −ψ: F on the beam = K_α α.
 TEST(RollingTyres, SlipAngleFromLateralVelocityAndHeading) {
-  const CoupledSystem system = one_car(bridge_on(straight()), /*rigid=*/true);
+  const CoupledSystem system = one_car(bridge_on(straight_track()), /*rigid=*/true);
   const auto& tyres = system.vehicle().rolling_tyres;
   ASSERT_EQ(tyres.size(), 8u);
   const double K = tyres.front().cornering_stiffness, t = 1.0;
@@ -98,7 +98,7 @@ TEST(RollingTyres, CurveSlipsTheAxlesOppositely) {
 // The aligning torque M = K'_α α acts on the bogie's yaw (and −M on the beam): the
 // residual's difference between K'_α and 0 on the yawed bogie's heading is −4 K'_α α.
 TEST(RollingTyres, AligningTorqueTurnsTheTyreTowardItsVelocity) {
-  const auto bridge = bridge_on(straight());
+  const auto bridge = bridge_on(straight_track());
   const double K_aligning = 3.5e3, psi = 0.002, t = 1.0;
   const CoupledSystem with = one_car(bridge, false, K_aligning), without = one_car(bridge, false, 0.0);
   const Index n = with.size();
@@ -246,7 +246,7 @@ TEST(RollingTyres, EvaluationsAtInterleavedTimesMatchAFreshSystem) {
 
 // A train at rest has no slip model: no lateral tyre forces at v = 0.
 TEST(RollingTyres, AbsentAtRest) {
-  const CoupledSystem system(bridge_on(straight()), make_monorail_train({chongqing_jiaoxin_car(true)}, 0.0));
+  const CoupledSystem system(bridge_on(straight_track()), make_monorail_train({chongqing_jiaoxin_car(true)}, 0.0));
   Vector v = Vector::Zero(system.size());
   v[bogie_dof(0, kLateral, system)] = 0.05;
   for (double F : lateral_forces(system, 0.0, Vector::Zero(system.size()), v)) EXPECT_EQ(F, 0.0);

@@ -43,7 +43,7 @@ StateHistory integrate(const IntegratorOptions& options, SecondOrderSystem& syst
 }
 
 /// t_k = k·t_end/intervals, k = 0..intervals.
-std::vector<double> uniform_times(double t_end, int intervals) {
+std::vector<double> times_in_intervals(double t_end, int intervals) {
   std::vector<double> times;
   for (int k = 0; k <= intervals; ++k) times.push_back(t_end * k / intervals);
   return times;
@@ -59,7 +59,7 @@ IntegratorOptions adaptive(const std::string& name, double rtol) {
 }
 
 /// max_k ‖x_k − y_k‖∞ / max_k ‖y_k‖∞.
-double relative_difference(const std::vector<Vector>& x, const std::vector<Vector>& y) {
+double relative_state_difference(const std::vector<Vector>& x, const std::vector<Vector>& y) {
   double difference = 0.0, scale = 0.0;
   for (std::size_t k = 0; k < y.size(); ++k) {
     difference = std::max(difference, (x[k] - y[k]).lpNorm<Eigen::Infinity>());
@@ -68,15 +68,15 @@ double relative_difference(const std::vector<Vector>& x, const std::vector<Vecto
   return difference / scale;
 }
 
-Vector chain_u0() { return Eigen::Vector2d(0.01, -0.005); }
-Vector chain_v0() { return Eigen::Vector2d(0.0, 0.1); }
+Vector chain_start_u() { return Eigen::Vector2d(0.01, -0.005); }
+Vector chain_start_v() { return Eigen::Vector2d(0.0, 0.1); }
 
 /// TwoMassChain's exact displacements at the history's times.
 std::vector<Vector> exact_chain_displacements(const TwoMassChain& chain, const StateHistory& history) {
   std::vector<Vector> exact;
   for (double t : history.t) {
     Eigen::Vector2d u, v;
-    chain.exact(t, chain_u0(), chain_v0(), u, v);
+    chain.exact(t, chain_start_u(), chain_start_v(), u, v);
     exact.emplace_back(u);
   }
   return exact;
@@ -89,12 +89,12 @@ class SundialsIntegrator : public ::testing::TestWithParam<std::string> {};
 // of rtol = 1e-3, 1e-5, 1e-7, 1e-9 and be below 1e-6 of the peak displacement at 1e-9.
 TEST_P(SundialsIntegrator, ErrorFallsAsToleranceTightens) {
   TwoMassChain chain;
-  const std::vector<double> times = uniform_times(2.0, 200);
+  const std::vector<double> times = times_in_intervals(2.0, 200);
   std::vector<double> errors;
   for (double rtol : {1e-3, 1e-5, 1e-7, 1e-9}) {
     const StateHistory history =
-        integrate(adaptive(GetParam(), rtol), chain, chain_u0(), chain_v0(), times);
-    errors.push_back(relative_difference(history.u, exact_chain_displacements(chain, history)));
+        integrate(adaptive(GetParam(), rtol), chain, chain_start_u(), chain_start_v(), times);
+    errors.push_back(relative_state_difference(history.u, exact_chain_displacements(chain, history)));
     std::printf("%s rtol %.0e: max relative error in u %.3e\n", GetParam().c_str(), rtol,
                 errors.back());
   }
@@ -109,7 +109,7 @@ TEST_P(SundialsIntegrator, ImpossibleStepBudgetThrowsSolverError) {
   options.max_steps = 3;
   TwoMassChain chain;
   try {
-    integrate(options, chain, chain_u0(), chain_v0(), uniform_times(2.0, 20));
+    integrate(options, chain, chain_start_u(), chain_start_v(), times_in_intervals(2.0, 20));
     FAIL() << "no SolverError";
   } catch (const SolverError& error) {
     EXPECT_EQ(error.flag, GetParam() == "ida" ? "IDA_TOO_MUCH_WORK" : "ARK_TOO_MUCH_WORK");
@@ -136,7 +136,7 @@ class FailingChain final : public testing::OnTwoMassChain {
 TEST_P(SundialsIntegrator, ModelExceptionBecomesSolverError) {
   FailingChain chain;
   try {
-    integrate(adaptive(GetParam(), 1e-6), chain, chain_u0(), chain_v0(), uniform_times(1.0, 10));
+    integrate(adaptive(GetParam(), 1e-6), chain, chain_start_u(), chain_start_v(), times_in_intervals(1.0, 10));
     FAIL() << "no SolverError";
   } catch (const SolverError& error) {
     EXPECT_EQ(error.flag, GetParam() == "ida" ? "IDA_RES_FAIL" : "ARK_RHSFUNC_FAIL");
@@ -153,7 +153,7 @@ TEST_P(SundialsIntegrator, ModelExceptionBecomesSolverError) {
 TEST_P(SundialsIntegrator, CountersArePositiveAndConsistent) {
   TwoMassChain chain;
   SolverCounters c;
-  integrate(adaptive(GetParam(), 1e-7), chain, chain_u0(), chain_v0(), uniform_times(2.0, 200), &c);
+  integrate(adaptive(GetParam(), 1e-7), chain, chain_start_u(), chain_start_v(), times_in_intervals(2.0, 200), &c);
   EXPECT_GT(c.steps, 0);
   EXPECT_GE(c.residual_evaluations, c.steps);
   EXPECT_GE(c.nonlinear_iterations, c.steps);
@@ -220,9 +220,9 @@ TEST(ArkodeTrapezoid, EqualsTheTrapezoidalRuleAtAFixedStep) {
   options.table = "trapezoid";
   options.fixed_step = h;
   const StateHistory history =
-      integrate(options, chain, chain_u0(), chain_v0(), uniform_times(2.0, 128));
+      integrate(options, chain, chain_start_u(), chain_start_v(), times_in_intervals(2.0, 128));
   const std::vector<Eigen::VectorXd> expected =
-      trapezoidal_rule(chain, chain_u0(), chain_v0(), h, 2048, 16);
+      trapezoidal_rule(chain, chain_start_u(), chain_start_v(), h, 2048, 16);
   ASSERT_EQ(history.t.size(), expected.size());
   std::vector<Vector> states;
   for (std::size_t k = 0; k < history.t.size(); ++k) {
@@ -230,7 +230,7 @@ TEST(ArkodeTrapezoid, EqualsTheTrapezoidalRuleAtAFixedStep) {
     y << history.u[k], history.v[k];
     states.push_back(y);
   }
-  const double difference = relative_difference(states, expected);
+  const double difference = relative_state_difference(states, expected);
   std::printf("arkode trapezoid vs trapezoidal rule: max relative difference %.3e\n", difference);
   EXPECT_LT(difference, 1e-12);
 }
@@ -398,7 +398,7 @@ TEST(PatternChange, AtABreakpointBothIntegratorsMatchTheExactSolution) {
   SwitchingChain chain(SwitchingChain::Mode::jump);
   for (int intervals : {200, 30}) {  // with 0.5 s among the output times, and between two
     SCOPED_TRACE(intervals);
-    const std::vector<double> times = uniform_times(2.0, intervals);
+    const std::vector<double> times = times_in_intervals(2.0, intervals);
     SolverCounters ida_counters, arkode_counters;
     const StateHistory ida =
         integrate(tight("ida"), chain, switching_u0(), switching_v0(), times, &ida_counters);
@@ -410,9 +410,9 @@ TEST(PatternChange, AtABreakpointBothIntegratorsMatchTheExactSolution) {
       chain.exact(t, switching_u0(), switching_v0(), u, v);
       exact.push_back(u);
     }
-    const double ida_error = relative_difference(ida.u, exact);
-    const double arkode_error = relative_difference(arkode.u, exact);
-    const double difference = relative_difference(ida.u, arkode.u);
+    const double ida_error = relative_state_difference(ida.u, exact);
+    const double arkode_error = relative_state_difference(arkode.u, exact);
+    const double difference = relative_state_difference(ida.u, arkode.u);
     std::printf(
         "breakpoint, %d outputs: ida error %.3e, arkode error %.3e, ida vs arkode %.3e; "
         "analyses %ld and %ld\n",
@@ -432,13 +432,13 @@ TEST(PatternChange, AtABreakpointBothIntegratorsMatchTheExactSolution) {
 // makes KLU re-analyse: at least three analyses each.
 TEST(PatternChange, BetweenBreakpointsTheIntegratorsAgree) {
   SwitchingChain chain(SwitchingChain::Mode::smooth);
-  const std::vector<double> times = uniform_times(2.0, 200);
+  const std::vector<double> times = times_in_intervals(2.0, 200);
   SolverCounters ida_counters, arkode_counters;
   const StateHistory ida =
       integrate(tight("ida"), chain, switching_u0(), switching_v0(), times, &ida_counters);
   const StateHistory arkode =
       integrate(tight("arkode"), chain, switching_u0(), switching_v0(), times, &arkode_counters);
-  const double difference = relative_difference(ida.u, arkode.u);
+  const double difference = relative_state_difference(ida.u, arkode.u);
   std::printf("smooth hand-over: ida vs arkode %.3e; analyses %ld and %ld\n", difference,
               ida_counters.symbolic_analyses, arkode_counters.symbolic_analyses);
   EXPECT_LT(difference, 1e-6);
@@ -565,14 +565,14 @@ class SecondOrderNewtonRuns : public ::testing::TestWithParam<std::string> {};
 // Jacobian at every factorization.
 TEST_P(SecondOrderNewtonRuns, SameHistoryAsTheFirstOrderSolve) {
   TwoMassChain chain;
-  const std::vector<double> times = uniform_times(2.0, 200);
+  const std::vector<double> times = times_in_intervals(2.0, 200);
   SolverCounters schur, full;
   const IntegratorOptions options = adaptive(GetParam(), 1e-8);
-  const StateHistory reduced = integrate(with_linear_solver(options, "schur"), chain, chain_u0(), chain_v0(), times, &schur);
-  const StateHistory reference = integrate(with_linear_solver(options, "full"), chain, chain_u0(), chain_v0(), times, &full);
-  const double difference = relative_difference(reduced.u, reference.u);
+  const StateHistory reduced = integrate(with_linear_solver(options, "schur"), chain, chain_start_u(), chain_start_v(), times, &schur);
+  const StateHistory reference = integrate(with_linear_solver(options, "full"), chain, chain_start_u(), chain_start_v(), times, &full);
+  const double difference = relative_state_difference(reduced.u, reference.u);
   const std::vector<Vector> exact = exact_chain_displacements(chain, reference);
-  const double error_schur = relative_difference(reduced.u, exact), error_full = relative_difference(reference.u, exact);
+  const double error_schur = relative_state_difference(reduced.u, exact), error_full = relative_state_difference(reference.u, exact);
   std::printf("%s rtol 1e-8: schur vs full %.3e; errors %.3e and %.3e; steps %ld and %ld\n", GetParam().c_str(),
               difference, error_schur, error_full, schur.steps, full.steps);
   EXPECT_LT(difference, 1e-9);
@@ -588,7 +588,7 @@ TEST_P(SecondOrderNewtonRuns, SameHistoryAsTheFirstOrderSolve) {
 // where the first-order solve analyses again at every restart as well.
 TEST_P(SecondOrderNewtonRuns, AnalysesOncePerPatternAcrossRestarts) {
   SwitchingChain chain(SwitchingChain::Mode::jump);
-  const std::vector<double> times = uniform_times(2.0, 200);
+  const std::vector<double> times = times_in_intervals(2.0, 200);
   SolverCounters schur, full;
   const StateHistory reduced = integrate(with_linear_solver(tight(GetParam()), "schur"), chain, switching_u0(), switching_v0(), times, &schur);
   const StateHistory reference = integrate(with_linear_solver(tight(GetParam()), "full"), chain, switching_u0(), switching_v0(), times, &full);
@@ -598,8 +598,8 @@ TEST_P(SecondOrderNewtonRuns, AnalysesOncePerPatternAcrossRestarts) {
     chain.exact(t, switching_u0(), switching_v0(), u, v);
     exact.push_back(u);
   }
-  EXPECT_LT(relative_difference(reduced.u, exact), 1e-6);
-  EXPECT_LT(relative_difference(reduced.u, reference.u), 1e-8);
+  EXPECT_LT(relative_state_difference(reduced.u, exact), 1e-6);
+  EXPECT_LT(relative_state_difference(reduced.u, reference.u), 1e-8);
   EXPECT_EQ(schur.symbolic_analyses, 2);
   EXPECT_GE(full.symbolic_analyses, 2);
 }
@@ -610,7 +610,7 @@ TEST_P(SecondOrderNewtonRuns, AnalysesOncePerPatternAcrossRestarts) {
 TEST(SecondOrderNewtonRuns, ArkodeReusesItsJacobianAndCountsIt) {
   TwoMassChain chain;
   SolverCounters c;
-  integrate(adaptive("arkode", 1e-6), chain, chain_u0(), chain_v0(), uniform_times(2.0, 200), &c);
+  integrate(adaptive("arkode", 1e-6), chain, chain_start_u(), chain_start_v(), times_in_intervals(2.0, 200), &c);
   std::printf("arkode: %ld factorizations, %ld Jacobians, %ld reuses, %ld solves\n", c.factorizations,
               c.jacobian_evaluations, c.jacobian_reuses, c.linear_solves);
   EXPECT_GT(c.jacobian_reuses, 0);

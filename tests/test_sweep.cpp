@@ -29,7 +29,7 @@ namespace support = monovbi::testing;
 
 const std::string kBase = std::string(MONOVBI_SOURCE_DIR) + "/scenarios/yang-yau.toml";
 
-fs::path scratch(const std::string& name) { return support::fresh_dir("sweep", name); }
+fs::path sweep_scratch(const std::string& name) { return support::fresh_dir("sweep", name); }
 
 /// Removes this process's scratch folders when the tests end.
 class ScratchCleanup : public ::testing::Environment {
@@ -40,10 +40,10 @@ class ScratchCleanup : public ::testing::Environment {
 
 /// A sweep file in its own folder, on the Yang & Yau scenario unless `body` names another.
 fs::path sweep_file(const std::string& name, const std::string& body) {
-  return support::write_text(scratch(name) / "sweep.toml", support::toml_text::sweep_of(kBase) + body);
+  return support::write_text(sweep_scratch(name) / "sweep.toml", support::toml_text::sweep_of(kBase) + body);
 }
 
-std::string error_of(const fs::path& file) {
+std::string sweep_error(const fs::path& file) {
   return support::error_message<ScenarioError>([&] { (void)load_sweep(file); });
 }
 
@@ -93,7 +93,7 @@ irregularity.seed = [1, 2]
 }
 
 TEST(SweepFile, ScenarioPathIsRelativeToTheSweepFile) {
-  const fs::path dir = scratch("relative");
+  const fs::path dir = sweep_scratch("relative");
   fs::copy_file(kBase, dir / "base.toml");
   fs::create_directories(dir / "sweeps");
   std::ofstream(dir / "sweeps" / "s.toml") << "scenario = \"../base.toml\"\n[grid]\nvehicle.speed_kmh = [80.0]\n";
@@ -136,15 +136,15 @@ TEST(SweepFile, BadInputIsOneLineNamingFileLineAndKey) {
            {"\n", ":1: grid: nothing to sweep"},
        }) {
     const fs::path file = sweep_file("bad", d.body);
-    const std::string error = error_of(file);
+    const std::string error = sweep_error(file);
     EXPECT_NE(error.find(file.string()), std::string::npos) << error;
     EXPECT_NE(error.find(d.expected), std::string::npos) << "expected \"" << d.expected << "\" in: " << error;
     EXPECT_EQ(error.find('\n'), std::string::npos) << error;
   }
-  const fs::path missing = scratch("missing") / "s.toml";
+  const fs::path missing = sweep_scratch("missing") / "s.toml";
   std::ofstream(missing) << "scenario = \"nowhere.toml\"\n[grid]\nvehicle.mass = [1.0]\n";
-  EXPECT_NE(error_of(missing).find(":1: scenario = \"nowhere.toml\": no such file"), std::string::npos)
-      << error_of(missing);
+  EXPECT_NE(sweep_error(missing).find(":1: scenario = \"nowhere.toml\": no such file"), std::string::npos)
+      << sweep_error(missing);
 }
 
 TEST(SweepTable, SummaryColumnsCarryTheirUnits) {
@@ -343,7 +343,7 @@ solver.dt = 1e-3
 // unloading) apart from the running tyres' signed cornering and braking forces: a braking car
 // on the R = 150 m curve, whose signed forces go below its lowest radial one.
 TEST(SweepCommand, TyreColumnsAreTheCaseTyresExtremesPerKindOfForce) {
-  const fs::path dir = scratch("tyres");
+  const fs::path dir = sweep_scratch("tyres");
   support::write_text(dir / "sweep.toml", support::toml_text::sweep_of(support::scenario_path("jiaoxin-braking.toml")) +
                                               R"([set]
 vehicle.cars = 1

@@ -17,17 +17,17 @@
 namespace monovbi {
 namespace {
 
-constexpr double kMass = 1000.0, kStiffness = 1e6, kThrow = 1.0;  // kg, N/m, m/s upward
+constexpr double kBodyMass = 1000.0, kStiffness = 1e6, kThrow = 1.0;  // kg, N/m, m/s upward
 
 struct Bounce {
-  double omega = std::sqrt(kStiffness / kMass);
+  double omega = std::sqrt(kStiffness / kBodyMass);
   double lift_off = std::asin(kGravity / (kThrow * omega)) / omega;  // spring force mg − k x = 0
   double lift_speed = std::sqrt(kThrow * kThrow - (kGravity / omega) * (kGravity / omega));
   double flight = 2 * lift_speed / kGravity;
   // Between flights the spring is compressed below x = mg/k, above the equilibrium: more
   // than half a swing.
   double contact = (std::numbers::pi + 2 * std::asin(kGravity / (kThrow * omega))) / omega;
-  double apex = kMass * kGravity / kStiffness + lift_speed * lift_speed / (2 * kGravity);  // above equilibrium
+  double apex = kBodyMass * kGravity / kStiffness + lift_speed * lift_speed / (2 * kGravity);  // above equilibrium
 };
 
 std::shared_ptr<const Bridge> short_bridge() {
@@ -46,7 +46,7 @@ struct Record {
 class UnilateralBounce : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(UnilateralBounce, LiftsOffFliesAndLandsAsTheClosedForm) {
-  VehicleModel mass = make_sprung_mass(kMass, kStiffness, 0.0, 1.0);
+  VehicleModel mass = make_sprung_mass(kBodyMass, kStiffness, 0.0, 1.0);
   mass.contacts[0].unilateral = true;
   CoupledSystem system(short_bridge(), mass, /*rigid_bridge=*/true);
   const Index z = system.vehicle_begin();
@@ -110,7 +110,7 @@ INSTANTIATE_TEST_SUITE_P(EveryIntegrator, UnilateralBounce,
 
 // A bilateral spring (the default) never lifts: the same throw swings it through tension.
 TEST(UnilateralContact, BilateralByDefault) {
-  const CoupledSystem system(short_bridge(), make_sprung_mass(kMass, kStiffness, 0.0, 1.0), true);
+  const CoupledSystem system(short_bridge(), make_sprung_mass(kBodyMass, kStiffness, 0.0, 1.0), true);
   EXPECT_EQ(system.mode_count(), 0u);
 }
 

@@ -22,15 +22,15 @@ namespace {
 
 namespace fs = std::filesystem;
 
-const testing::ProcessFolder kFolder{"validate"};
+const testing::ProcessFolder kValidateFolder{"validate"};
 
 /// The ScenarioError message of reading `text` as a measured file (empty: no error).
-std::string reading_error(const std::string& name, const std::string& text) {
-  return testing::error_message<ScenarioError>([&] { (void)read_measured(kFolder.write(name, text)); });
+std::string measured_reading_error(const std::string& name, const std::string& text) {
+  return testing::error_message<ScenarioError>([&] { (void)read_measured(kValidateFolder.write(name, text)); });
 }
 
-void expect_error(const std::string& name, const std::string& text, int line, const std::string& value) {
-  const std::string message = reading_error(name, text);
+void expect_validation_error(const std::string& name, const std::string& text, int line, const std::string& value) {
+  const std::string message = measured_reading_error(name, text);
   EXPECT_NE(message.find(fmt::format("{}:{}:", name, line)), std::string::npos) << message;
   EXPECT_NE(message.find(value), std::string::npos) << message;
   EXPECT_EQ(message.find('\n'), std::string::npos) << message;
@@ -39,33 +39,33 @@ void expect_error(const std::string& name, const std::string& text, int line, co
 const std::string kPeakHeader = "# a comment line\nspeed_kmh,channel,value,unit,tolerance\n";
 
 TEST(MeasuredFiles, PeakTableErrorsNameFileLineAndValue) {
-  expect_error("a.csv", kPeakHeader + "50,car1.az,0.2,m/s^2,\n50,car1.az,abc,m/s^2,\n", 4, "'abc'");
-  expect_error("b.csv", kPeakHeader + "50,car1.az,0.2\n", 3, "3 fields, expected 5");
-  expect_error("c.csv", kPeakHeader + "50,car1.az,0.2,furlong,\n", 3, "'furlong'");
-  expect_error("d.csv", kPeakHeader + "50,car1.az,0.2,mm,\n", 3, "does not fit channel 'car1.az'");
-  expect_error("e.csv", kPeakHeader + "-5,car1.az,0.2,m/s^2,\n", 3, "-5");
-  expect_error("f.csv", kPeakHeader + "50,car1.az,0.2,m/s^2,-1\n", 3, "-1");
-  expect_error("g.csv", "speed_kmh,channel,unit\n50,car1.az,m/s^2\n", 1, "'value' is missing");
-  expect_error("h.csv", "speed_kmh,channel,value,unit,colour\n", 1, "'colour'");
-  expect_error("i.csv", "# t0_s = 1\n" + kPeakHeader + "50,car1.az,0.2,m/s^2,\n", 1, "'t0_s'");
-  expect_error("j.csv", kPeakHeader + "50,car 1.az,0.2,m/s^2,\n", 3, "'car 1.az'");
+  expect_validation_error("a.csv", kPeakHeader + "50,car1.az,0.2,m/s^2,\n50,car1.az,abc,m/s^2,\n", 4, "'abc'");
+  expect_validation_error("b.csv", kPeakHeader + "50,car1.az,0.2\n", 3, "3 fields, expected 5");
+  expect_validation_error("c.csv", kPeakHeader + "50,car1.az,0.2,furlong,\n", 3, "'furlong'");
+  expect_validation_error("d.csv", kPeakHeader + "50,car1.az,0.2,mm,\n", 3, "does not fit channel 'car1.az'");
+  expect_validation_error("e.csv", kPeakHeader + "-5,car1.az,0.2,m/s^2,\n", 3, "-5");
+  expect_validation_error("f.csv", kPeakHeader + "50,car1.az,0.2,m/s^2,-1\n", 3, "-1");
+  expect_validation_error("g.csv", "speed_kmh,channel,unit\n50,car1.az,m/s^2\n", 1, "'value' is missing");
+  expect_validation_error("h.csv", "speed_kmh,channel,value,unit,colour\n", 1, "'colour'");
+  expect_validation_error("i.csv", "# t0_s = 1\n" + kPeakHeader + "50,car1.az,0.2,m/s^2,\n", 1, "'t0_s'");
+  expect_validation_error("j.csv", kPeakHeader + "50,car 1.az,0.2,m/s^2,\n", 3, "'car 1.az'");
 }
 
 TEST(MeasuredFiles, HistoryErrorsNameFileLineAndValue) {
   const std::string meta = "# sampling_rate_hz = 100\n";
-  expect_error("k.csv", "# sampling_rate_hz = fast\ncar1.az\n0\n1\n", 1, "'fast'");
-  expect_error("l.csv", "# sampling_rate_hz = -100\ncar1.az\n0\n1\n", 1, "-100");
-  expect_error("m.csv", meta + "car1.az,span1.mid.az\n0,0\n1\n", 4, "1 fields, expected 2");
-  expect_error("n.csv", meta + "car1.az,span1.mid.az\n0,0\n1,NaN\n", 4, "'NaN'");
-  expect_error("o.csv", meta + "car1.az,car1.az\n0,0\n1,1\n", 2, "'car1.az' given twice");
-  expect_error("p.csv", meta + "# unit = mm\ncar1.az\n0\n1\n", 2, "'mm'");
-  expect_error("q.csv", meta + "car1.az\n0\n", 2, "at least two samples");
-  expect_error("r.csv", meta + meta + "car1.az\n0\n1\n", 2, "given twice");
+  expect_validation_error("k.csv", "# sampling_rate_hz = fast\ncar1.az\n0\n1\n", 1, "'fast'");
+  expect_validation_error("l.csv", "# sampling_rate_hz = -100\ncar1.az\n0\n1\n", 1, "-100");
+  expect_validation_error("m.csv", meta + "car1.az,span1.mid.az\n0,0\n1\n", 4, "1 fields, expected 2");
+  expect_validation_error("n.csv", meta + "car1.az,span1.mid.az\n0,0\n1,NaN\n", 4, "'NaN'");
+  expect_validation_error("o.csv", meta + "car1.az,car1.az\n0,0\n1,1\n", 2, "'car1.az' given twice");
+  expect_validation_error("p.csv", meta + "# unit = mm\ncar1.az\n0\n1\n", 2, "'mm'");
+  expect_validation_error("q.csv", meta + "car1.az\n0\n", 2, "at least two samples");
+  expect_validation_error("r.csv", meta + meta + "car1.az\n0\n1\n", 2, "given twice");
 }
 
 TEST(MeasuredFiles, ReadsBothFormatsInSI) {
   const auto table = std::get<PeakTable>(
-      read_measured(kFolder.write("ok_peaks.csv", kPeakHeader + "40,car1.az,0.05,g,0.01\n50,span1.mid.uz,2.4,mm,\n")));
+      read_measured(kValidateFolder.write("ok_peaks.csv", kPeakHeader + "40,car1.az,0.05,g,0.01\n50,span1.mid.uz,2.4,mm,\n")));
   ASSERT_EQ(table.rows.size(), 2u);
   EXPECT_DOUBLE_EQ(table.rows[0].value, 0.05 * 9.80665);
   EXPECT_DOUBLE_EQ(*table.rows[0].tolerance, 0.01 * 9.80665);
@@ -73,7 +73,7 @@ TEST(MeasuredFiles, ReadsBothFormatsInSI) {
   EXPECT_DOUBLE_EQ(table.rows[1].value, 2.4e-3);
   EXPECT_FALSE(table.rows[1].tolerance);
   const auto h = std::get<MeasuredHistory>(read_measured(
-      kFolder.write("ok_history.csv",
+      kValidateFolder.write("ok_history.csv",
                  "# SYNTHETIC\n# sampling_rate_hz = 200\n# t0_s = 0.25\n# speed_kmh = 60\ncar1.az,car1.ay\n"
                  "1,2\n3,4\n5,6\n")));
   EXPECT_EQ(h.channels, (std::vector<std::string>{"car1.az", "car1.ay"}));
@@ -87,7 +87,7 @@ TEST(MeasuredFiles, ReadsBothFormatsInSI) {
 TEST(ValidationFile, ErrorsNameTheKey) {
   auto error = [](const std::string& text) {
     try {
-      (void)read_validation_file(kFolder.write("cases.toml", text));
+      (void)read_validation_file(kValidateFolder.write("cases.toml", text));
     } catch (const ScenarioError& e) {
       return std::string(e.what());
     }
@@ -99,9 +99,9 @@ TEST(ValidationFile, ErrorsNameTheKey) {
   EXPECT_NE(error(base + "metric = \"max\"\n").find("case[1].metric: 'max'"), std::string::npos);
   EXPECT_NE(error("[[case]]\nscenario = \"s.toml\"\n").find("case[1].measured: missing"), std::string::npos);
   EXPECT_NE(error("[[case]\n").find("cases.toml:1:"), std::string::npos);
-  const auto cases = read_validation_file(kFolder.write("cases.toml", base + "band_hz = [0.5, 30]\nwindow_s = [1, 2]\n"));
+  const auto cases = read_validation_file(kValidateFolder.write("cases.toml", base + "band_hz = [0.5, 30]\nwindow_s = [1, 2]\n"));
   ASSERT_EQ(cases.size(), 1u);
-  EXPECT_EQ(cases[0].scenario, kFolder.path() / "s.toml");
+  EXPECT_EQ(cases[0].scenario, kValidateFolder.path() / "s.toml");
   EXPECT_DOUBLE_EQ(cases[0].processing.band_high_hz, 30);
   EXPECT_DOUBLE_EQ(*cases[0].processing.window.end, 2);
 }
@@ -195,38 +195,38 @@ TEST(Validate, BandAboveNyquistOrEmptyWindowIsBadInput) {
 
 using Outcome = testing::CliOutcome;
 
-Outcome monovbi(const std::string& arguments) { return testing::run_cli(arguments, kFolder.path()); }
+Outcome monovbi_validate(const std::string& arguments) { return testing::run_cli(arguments, kValidateFolder.path()); }
 
 fs::path write_history(const std::string& name, const MeasuredHistory& h) {
   std::string text =
       "# SYNTHETIC test record\n# sampling_rate_hz = 500\n" + fmt::format("{}\n", fmt::join(h.channels, ","));
   for (std::size_t i = 0; i < h.values[0].size(); ++i)
     text += fmt::format("{:.17g},{:.17g}\n", h.values[0][i], h.values[1][i]);
-  return kFolder.write(name, text);
+  return kValidateFolder.write(name, text);
 }
 
 // Exit codes: 0 all pass, 4 some fail, 2 a malformed file (one line, nothing written).
 TEST(ValidateCommand, ExitCodes) {
   const std::string scenario = testing::scenario_path("yang-yau.toml");
-  const fs::path out = kFolder.path() / "out";
+  const fs::path out = kValidateFolder.path() / "out";
   fs::remove_all(out);
   const std::string common = fmt::format(" --scenario {} --band 1 40 --no-plot --out {}", scenario, out.string());
 
-  const Outcome bad = monovbi("validate --measured " +
-                              kFolder.write("bad.csv", kPeakHeader + "100,car1.az,x1,m/s^2,\n").string() + common);
+  const Outcome bad = monovbi_validate("validate --measured " +
+                              kValidateFolder.write("bad.csv", kPeakHeader + "100,car1.az,x1,m/s^2,\n").string() + common);
   EXPECT_EQ(bad.exit_code, 2) << bad.err;
   EXPECT_NE(bad.err.find("bad.csv:3: value: 'x1'"), std::string::npos) << bad.err;
   EXPECT_EQ(testing::line_count(bad.err), 1) << bad.err;
   EXPECT_FALSE(fs::exists(out));
 
   const Outcome pass =
-      monovbi("validate --measured " + write_history("match.csv", synthetic_history(1.0)).string() + common);
+      monovbi_validate("validate --measured " + write_history("match.csv", synthetic_history(1.0)).string() + common);
   EXPECT_EQ(pass.exit_code, 0) << pass.err;
   EXPECT_NE(pass.out.find("2 of 2 comparisons pass"), std::string::npos) << pass.out;
   ASSERT_TRUE(fs::exists(out / "validation.csv"));
 
   const Outcome fail =
-      monovbi("validate --measured " + write_history("off.csv", synthetic_history(1.3)).string() + common);
+      monovbi_validate("validate --measured " + write_history("off.csv", synthetic_history(1.3)).string() + common);
   EXPECT_EQ(fail.exit_code, kValidationFailed) << fail.err;
   std::stringstream csv;
   csv << std::ifstream(out / "validation.csv").rdbuf();
