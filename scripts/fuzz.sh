@@ -21,7 +21,8 @@ fi
 bash scripts/setup.sh
 cmake -S . -B build-fuzz -G Ninja -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ \
       -DCMAKE_BUILD_TYPE=Fuzz -DCMAKE_CXX_FLAGS_FUZZ="-O1 -g1" -DCMAKE_C_FLAGS_FUZZ="-O1 -g1" \
-      -DMONOVBI_FUZZ=ON -DMONOVBI_BUILD_TESTS=OFF -DMONOVBI_BUILD_BENCHMARKS=OFF -DMONOVBI_MPI=OFF >/dev/null
+      -DMONOVBI_FUZZ=ON -DMONOVBI_BUILD_TESTS=OFF -DMONOVBI_BUILD_BENCHMARKS=OFF -DMONOVBI_MPI=OFF \
+      -DMONOVBI_UNITY=ON >/dev/null
 cmake --build build-fuzz --parallel "${MONOVBI_JOBS:-$(nproc)}" --target "${targets[@]}"
 
 export ASAN_OPTIONS=detect_leaks=1:allocator_may_return_null=1

@@ -14,10 +14,11 @@ ctest --test-dir build --output-on-failure --parallel "$(nproc)"
 phase_done "Release tests"
 
 # -O1 with line tables only (-g1): what AddressSanitizer's authors recommend, and half the
-# compile time of -O2 -g; the reports still name file and line.
+# compile time of -O2 -g; the reports still name file and line. Unity batches (MONOVBI_UNITY)
+# parse the third-party headers once per batch instead of once per source.
 cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DMONOVBI_SANITIZE=ON \
       -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" \
-      -DMONOVBI_BUILD_BENCHMARKS=OFF >/dev/null
+      -DMONOVBI_BUILD_BENCHMARKS=OFF -DMONOVBI_UNITY=ON >/dev/null
 cmake --build build-asan --parallel "$(nproc)"
 phase_done "ASan/UBSan build"
 ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
