@@ -129,7 +129,9 @@ void CoupledSystem::assemble_vehicle_coupling() {
   // The rolling tyres' slip seen from the vehicle alone: R_veh ∂α/∂(u, v)_veh (the bridge
   // rows drop out when the bridge is held still), at the law's top speed: a constant
   // approximation, as the structural blocks are.
-  const auto [gain, slip_speed] = slip_fade(vehicle_.motion.max_speed());
+  // Named, not bound: the lambdas below capture them (clang 14 cannot capture a binding).
+  const std::pair<double, double> fade = slip_fade(vehicle_.motion.max_speed());
+  const double gain = fade.first, slip_speed = fade.second;
   if (vehicle_.motion.max_speed() > 0.0)
     for (std::size_t j = 0; j < vehicle_.rolling_tyres.size(); ++j) {
       const Index heading = vehicle_.rolling_tyres[j].heading;

@@ -136,7 +136,7 @@ std::optional<double> MotionLaw::time_at(double s) const {
       const double end = std::isinf(span) ? 0.0 : span;
       if (std::isinf(span) || advanced(k, end).s < s) continue;
       double lo = 0.0, hi = end;
-      for (int i = 0; i < 200 && lo < hi; ++i) {
+      for (int halving = 0; halving < 200 && lo < hi; ++halving) {
         const double mid = 0.5 * (lo + hi);
         if (mid <= lo || mid >= hi) break;
         (advanced(k, mid).s < s ? lo : hi) = mid;
