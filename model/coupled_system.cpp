@@ -39,6 +39,11 @@ SparseMatrix diagonal_matrix(const Vector& d) {
 /// normal that a rolling tyre's aligning torque works on.
 constexpr SectionPoint kAxisLateral{0.0, 0.0, 1.0, 0.0};
 
+/// A curving body's unknowns from its first: [y, z, roll, pitch, yaw].
+namespace curving_dof {
+constexpr Index y = 0, z = 1, roll = 2, pitch = 3, yaw = 4;
+}
+
 SparseMatrix sized(const SparseMatrix& m, Index n) {
   if (m.rows() == n && m.cols() == n) return m;
   SparseMatrix empty(n, n);
@@ -141,6 +146,12 @@ void CoupledSystem::assemble_vehicle_coupling() {
         k_triplets.emplace_back(i - v0, heading, -R * gain);
       });
     }
+  // A standing train's carcass springs, weighted as at the law's top speed.
+  const double standing = 1.0 - gain;
+  for (const RollingTyre& tyre : vehicle_.rolling_tyres)
+    if (tyre.carcass_stiffness * standing != 0.0)
+      for (auto [i, wi] : tyre.lateral_weights)
+        for (auto [j, wj] : tyre.lateral_weights) k_triplets.emplace_back(i, j, tyre.carcass_stiffness * standing * wi * wj);
   vehicle_contact_stiffness_.resize(nv, nv);
   vehicle_contact_stiffness_.setFromTriplets(k_triplets.begin(), k_triplets.end());
   vehicle_contact_damping_.resize(nv, nv);
@@ -209,6 +220,7 @@ const CoupledSystem::Kinematics& CoupledSystem::kinematics(double t) const {
   now.speed = vehicle_.motion.speed(t);
   now.acceleration = vehicle_.motion.acceleration(t);
   std::tie(now.slip_gain, now.slip_speed) = slip_fade(now.speed);
+  now.standing_weight = 1.0 - now.slip_gain;
   now.rows.resize(contacts);
   now.offsets.resize(contacts);
   for (std::size_t k = 0; k < contacts; ++k) {
@@ -224,9 +236,32 @@ const CoupledSystem::Kinematics& CoupledSystem::kinematics(double t) const {
     now.frame_turn[j] = track_geometry(station(vehicle_.rolling_tyres[j].contact, t) - contact.lever).curvature *
                         contact.lever;
   }
+  now.patch_offsets.assign(now.standing_weight > 0.0 ? tyres : 0, 0.0);
+  for (std::size_t j = 0; j < now.patch_offsets.size(); ++j) {
+    // The surface at a patch a lever ahead of its body, in the body's frame (as a contact's).
+    const ContactPoint& contact = vehicle_.contacts[vehicle_.rolling_tyres[j].contact];
+    const double a = contact.lever;
+    const TrackGeometry g = track_geometry(station(vehicle_.rolling_tyres[j].contact, t) - a);
+    now.patch_offsets[j] = -g.curvature * a * a / 2 - g.cant_rate * a * rolling_patches_[j].offset_z;
+  }
   now.bodies.clear();
   for (const CurvingBody& body : vehicle_.curving_bodies)
     now.bodies.push_back(track_geometry(vehicle_.motion.station(t) - body.offset));
+  now.couplers.resize(vehicle_.couplers.size());
+  for (std::size_t c = 0; c < vehicle_.couplers.size(); ++c) {
+    // Each end's frame at the joint: the centreline is −κa²/2 − θ₀'a·z off the body's axis
+    // there, so an end at q sits q + κa²/2 + θ₀'a·z from it; the tangent there turns by −κa.
+    const Coupler& coupler = vehicle_.couplers[c];
+    const double s = vehicle_.motion.station(t), z = coupler.height;
+    const auto end = [&](double offset, double a) {
+      const TrackGeometry g = track_geometry(s - offset);
+      return std::array<double, 3>{g.curvature * a * a / 2 + g.cant_rate * a * z,
+                                   now.speed * (g.curvature_rate * a * a / 2 + g.cant_curvature * a * z),
+                                   g.curvature * a};
+    };
+    const auto front = end(coupler.front_offset, coupler.front_lever), rear = end(coupler.rear_offset, coupler.rear_lever);
+    now.couplers[c] = {front[0] - rear[0], front[1] - rear[1], front[2], rear[2]};
+  }
   now.longitudinal.resize(changes_speed_ ? longitudinal_contacts_.size() : 0);
   for (std::size_t m = 0; m < now.longitudinal.size(); ++m) {
     const std::size_t k = longitudinal_contacts_[m];
@@ -253,7 +288,83 @@ std::pair<double, double> CoupledSystem::slip_fade(double v) {
 
 CoupledSystem::SlipLaw CoupledSystem::slip_law(std::size_t j) const {
   const RollingTyre& tyre = vehicle_.rolling_tyres[j];
-  return {tyre.cornering_stiffness, tyre.aligning_stiffness, !lifted(tyre.contact)};
+  return {tyre.cornering_stiffness, tyre.aligning_stiffness, !lifted(tyre.contact), tyre.carcass_stiffness};
+}
+
+double CoupledSystem::carcass_stiffness(std::size_t j, const Kinematics& now) const {
+  const SlipLaw law = slip_law(j);
+  return law.grips ? law.carcass * now.standing_weight : 0.0;
+}
+
+double CoupledSystem::carcass_compression(std::size_t j, const Kinematics& now, const Vector& u) const {
+  if (now.patch_offsets.empty()) return 0.0;  // rolling at or above the fade speed: no carcass spring
+  double g = now.rolling[j].patch.apply(u) + now.patch_offsets[j];
+  const Index v0 = vehicle_begin();
+  for (auto [i, w] : vehicle_.rolling_tyres[j].lateral_weights) g -= w * u[v0 + i];
+  return g;
+}
+
+void CoupledSystem::add_stop_forces(const Vector& u, Vector& r) const {
+  const Index v0 = vehicle_begin();
+  for (const TravelStop& stop : vehicle_.stops) {
+    double q = 0.0;
+    for (auto [i, w] : stop.travel) q += w * u[v0 + i];
+    const double F = stop.force(q).first;
+    if (F == 0.0) continue;  // free: nothing added, not even a zero
+    for (auto [i, w] : stop.travel) r[v0 + i] += F * w;  // r = … − f, f = −F·∂q/∂u
+  }
+}
+
+bool CoupledSystem::stops_engaged(const Vector& u) const {
+  const Index v0 = vehicle_begin();
+  for (const TravelStop& stop : vehicle_.stops) {
+    double q = 0.0;
+    for (auto [i, w] : stop.travel) q += w * u[v0 + i];
+    if (std::abs(q) > stop.clearance) return true;
+  }
+  return false;
+}
+
+template <class Visit>
+void CoupledSystem::for_each_frame_rate_term(const Kinematics& now, Visit&& visit) const {
+  // The frame turns at ω = θ̇₀ e_x + Ω_Z (sin θ₀ e_y + cos θ₀ e_z), Ω_Z = −vκ, θ̇₀ = vθ₀'. A
+  // body moving at (ẏ, ż) in it feels −2M ω × (0, ẏ, ż); one turning at α̇ = (φ̇, θ̇, ψ̇) the
+  // gyroscopic terms of I(dω/dt) + ω × Iω linear in α̇ (docs/theory.md §6). Skew in v: they do no work.
+  const Index v0 = vehicle_begin();
+  for (std::size_t b = 0; b < vehicle_.curving_bodies.size(); ++b) {
+    const CurvingBody& body = vehicle_.curving_bodies[b];
+    const TrackGeometry& g = now.bodies[b];
+    const double wx = now.speed * g.cant_rate, yaw_rate = -now.speed * g.curvature;
+    const double wy = yaw_rate * std::sin(g.cant), wz = yaw_rate * std::cos(g.cant);
+    const double M = body.mass, Ix = body.roll_inertia, Iy = body.pitch_inertia, Iz = body.yaw_inertia;
+    const Index i = v0 + body.first_unknown;
+    visit(i + curving_dof::y, i + curving_dof::z, -2 * M * wx);
+    visit(i + curving_dof::z, i + curving_dof::y, 2 * M * wx);
+    visit(i + curving_dof::roll, i + curving_dof::pitch, wz * (Iz - Ix - Iy));
+    visit(i + curving_dof::roll, i + curving_dof::yaw, wy * (Ix + Iz - Iy));
+    visit(i + curving_dof::pitch, i + curving_dof::roll, wz * (Ix + Iy - Iz));
+    visit(i + curving_dof::pitch, i + curving_dof::yaw, wx * (Ix - Iy - Iz));
+    visit(i + curving_dof::yaw, i + curving_dof::roll, wy * (Iy - Iz - Ix));
+    visit(i + curving_dof::yaw, i + curving_dof::pitch, wx * (Iz + Iy - Ix));
+  }
+}
+
+void CoupledSystem::add_frame_rate_forces(const Kinematics& now, const Vector& v, Vector& r) const {
+  for_each_frame_rate_term(now, [&](Index row, Index column, double by_v) { r[row] += by_v * v[column]; });
+}
+
+void CoupledSystem::add_suspension_terms(const Kinematics& now, const Vector& u, std::vector<CouplingTerm>& terms) const {
+  const Index v0 = vehicle_begin();
+  for (const TravelStop& stop : vehicle_.stops) {
+    double q = 0.0;
+    for (auto [i, w] : stop.travel) q += w * u[v0 + i];
+    const double dF = stop.force(q).second;
+    if (dF == 0.0) continue;  // its entries are the air springs': the pattern stays
+    for (auto [i, wi] : stop.travel)
+      for (auto [j, wj] : stop.travel) terms.push_back({v0 + i, v0 + j, dF * wi * wj, 0.0});
+  }
+  if (vehicle_.coriolis)
+    for_each_frame_rate_term(now, [&](Index row, Index column, double by_v) { terms.push_back({row, column, 0.0, by_v}); });
 }
 
 template <class Visit>
@@ -340,6 +451,20 @@ void CoupledSystem::add_curve_loads(double t, Vector& f, Index first, double sca
   // moments (docs/theory.md §4.3).
   if (now.acceleration != 0.0)
     for (auto [i, coefficient] : vehicle_.tangential_loads) f[first + i] += scale * now.acceleration * coefficient;
+  // Couplers on a curve: the lateral spring works on the ends' travel from the centreline at
+  // the joint (the stiffness holds the part in the unknowns, this the frames' offsets), and a
+  // tension T along the joint's tangent pulls each end toward the inside by T·κ·lever.
+  for (std::size_t c = 0; c < vehicle_.couplers.size(); ++c) {
+    const Coupler& coupler = vehicle_.couplers[c];
+    const Kinematics::CouplerGeometry& g = now.couplers[c];
+    const double spring = coupler.lateral_stiffness * g.offset + coupler.lateral_damping * g.rate;
+    const double tension = coupler.tension_per_acceleration * now.acceleration;
+    if (spring == 0.0 && tension == 0.0) continue;
+    for (auto [i, w] : coupler.lateral) {
+      const bool front = i < coupler.front_body + 5 && i >= coupler.front_body;
+      f[first + i] += scale * (-spring * w + tension * (front ? g.front_turn : g.rear_turn) * w);
+    }
+  }
 }
 
 CoupledSystem::RadialLaw CoupledSystem::radial_law(std::size_t k) const {
@@ -426,7 +551,15 @@ void CoupledSystem::add_interaction_terms(double t, const Vector& u, const Vecto
     if (!slip_law(j).grips) continue;  // at rest, or lifted off: no load, no grip
     const double alpha = slip_angle(j, now, u, v);
     for_each_slip_reaction(j, now.rolling[j], [&](Index i, double R) { r[i] += R * alpha; });
+    if (const double k = carcass_stiffness(j, now); k != 0.0) {
+      // The standing patch's spring: the tyre pushed with F = k·g_c along +y, the beam with −F.
+      const double F = k * carcass_compression(j, now, u);
+      now.rolling[j].patch.scatter(F, r);
+      for (auto [i, w] : vehicle_.rolling_tyres[j].lateral_weights) r[v0 + i] -= w * F;
+    }
   }
+  add_stop_forces(u, r);
+  if (vehicle_.coriolis) add_frame_rate_forces(now, v, r);
   // The surface pushes each tyre with m·a along the track; the girder takes −m·a (r = … − f).
   if (now.acceleration != 0.0)
     for (std::size_t m = 0; m < now.longitudinal.size(); ++m) now.longitudinal[m].scatter(longitudinal_force(m, now), r);
@@ -447,7 +580,8 @@ void CoupledSystem::girder_loads(double t, const Vector& u, const Vector& v, std
     const SlipLaw law = slip_law(j);
     if (!law.grips) continue;
     const double alpha = slip_angle(j, now, u, v), s = station(vehicle_.rolling_tyres[j].contact, t);
-    loads.push_back({s, rolling_patches_[j], law.cornering * alpha, 0.0});
+    const double carcass = carcass_stiffness(j, now) * carcass_compression(j, now, u);
+    loads.push_back({s, rolling_patches_[j], law.cornering * alpha - carcass, 0.0});
     loads.push_back({s, kAxisLateral, 0.0, -law.aligning * alpha});
   }
   if (now.acceleration != 0.0)
@@ -455,7 +589,7 @@ void CoupledSystem::girder_loads(double t, const Vector& u, const Vector& v, std
       loads.push_back({station(longitudinal_contacts_[m], t), longitudinal_points_[m], -longitudinal_force(m, now), 0.0});
 }
 
-void CoupledSystem::generate_coupling_terms(double t) const {
+void CoupledSystem::generate_coupling_terms(double t, const Vector& u) const {
   // The system is linear in (u, v) for a given t: the terms are independent of the state.
   const Index v0 = vehicle_begin();
   const Kinematics& now = kinematics(t);
@@ -492,8 +626,17 @@ void CoupledSystem::generate_coupling_terms(double t) const {
                          [&](Index k, double rate) { terms.push_back({i, k, 0.0, R * rate}); });
       terms.push_back({i, heading, -R * now.slip_gain, 0.0});
     });
+    if (const double k = carcass_stiffness(j, now); k != 0.0) {
+      // As a contact's spring along the patch's lateral: a ⊗ k·a, a = (patch row, −weights).
+      support.clear();
+      for (std::size_t m = 0; m < rows.patch.size(); ++m) support.push_back({rows.patch.unknown[m], {rows.patch.value[m], 0.0}});
+      for (auto [i, w] : vehicle_.rolling_tyres[j].lateral_weights) support.push_back({v0 + i, {-w, 0.0}});
+      for (const auto& [i, Li] : support)
+        for (const auto& [m, Lm] : support) terms.push_back({i, m, k * Li.first * Lm.first, 0.0});
+    }
   }
   }
+  add_suspension_terms(now, u, terms);
 
   TangentPattern& pattern = tangent_pattern_;
   const bool same = pattern.matrix.rows() == size() && pattern.coupling.size() == terms.size() &&
@@ -509,7 +652,8 @@ void CoupledSystem::generate_reduced_coupling_terms(const Kinematics& now) const
   // ∂r/∂v gets R ⊗ ∂α/∂v and ∂r/∂u gets R ⊗ (−e_heading). The coordinates' parts are dense.
   const Index m = bridge_unknowns_, v0 = vehicle_begin();
   const auto coupled = static_cast<Index>(coupled_vehicle_unknowns_.size());
-  const auto interactions = static_cast<Index>(vehicle_.contacts.size() + vehicle_.rolling_tyres.size());
+  // A row per contact and per rolling tyre, and one per standing tyre's carcass spring.
+  const auto interactions = static_cast<Index>(vehicle_.contacts.size() + 2 * vehicle_.rolling_tyres.size());
   DenseCoupling& d = dense_;
   d.left.setZero(interactions, m);
   d.right_u.setZero(interactions, m);
@@ -562,6 +706,19 @@ void CoupledSystem::generate_reduced_coupling_terms(const Kinematics& now) const
       terms.push_back({i, heading, -R * now.slip_gain, 0.0});
     }
     ++r;
+    if (const double K = carcass_stiffness(j, now); K != 0.0) {
+      // A standing patch's spring, as a contact's with L its lateral row and no damper.
+      for (std::size_t q = 0; q < rows.patch.size(); ++q) d.left(r, rows.patch.unknown[q]) += rows.patch.value[q];
+      d.right_u.row(r) = K * d.left.row(r);
+      const auto& weights = vehicle_.rolling_tyres[j].lateral_weights;
+      for (auto [i, wi] : weights) {
+        const int c = place(v0 + i);
+        d.to_vehicle_u.col(c) -= wi * d.right_u.row(r).transpose();
+        d.from_vehicle_u.row(c) -= wi * d.right_u.row(r);
+        for (auto [k, wk] : weights) terms.push_back({v0 + i, v0 + k, wi * wk * K, 0.0});
+      }
+      ++r;
+    }
   }
   d.bridge_u.noalias() = d.left.topRows(r).transpose() * d.right_u.topRows(r);
   d.bridge_v.noalias() = d.left.topRows(r).transpose() * d.right_v.topRows(r);
@@ -594,15 +751,15 @@ void CoupledSystem::assemble_tangent(TangentCoefficients c, SparseMatrix& G) con
     values[pattern.coupling_slot[e]] += c.stiffness * terms[e].by_u + c.damping * terms[e].by_v;
 }
 
-void CoupledSystem::tangent(double t, const Vector&, const Vector&, TangentCoefficients c,
+void CoupledSystem::tangent(double t, const Vector& u, const Vector&, TangentCoefficients c,
                             SparseMatrix& G) const {
-  generate_coupling_terms(t);
+  generate_coupling_terms(t, u);
   assemble_tangent(c, G);
 }
 
-void CoupledSystem::tangent_blocks(double t, const Vector&, const Vector&, SparseMatrix& by_u,
+void CoupledSystem::tangent_blocks(double t, const Vector& u, const Vector&, SparseMatrix& by_u,
                                    SparseMatrix& by_v) const {
-  generate_coupling_terms(t);
+  generate_coupling_terms(t, u);
   assemble_tangent({.stiffness = 1.0}, by_u);
   assemble_tangent({.damping = 1.0}, by_v);
 }
@@ -701,7 +858,9 @@ void CoupledSystem::interaction_forces(double t, const Vector& u, const Vector& 
   for (std::size_t k = 0; k < contacts; ++k) F[static_cast<Index>(k)] = radial_force(k, now, u, v).total;
   for (std::size_t j = 0; j < tyres; ++j) {
     const SlipLaw law = slip_law(j);
-    F[static_cast<Index>(contacts + j)] = law.grips ? law.cornering * slip_angle(j, now, u, v) : 0.0;
+    F[static_cast<Index>(contacts + j)] =
+        law.grips ? law.cornering * slip_angle(j, now, u, v) - carcass_stiffness(j, now) * carcass_compression(j, now, u)
+                  : 0.0;
   }
   if (!changes_speed_) return;
   for (std::size_t m = 0; m < longitudinal_contacts_.size(); ++m)
@@ -722,6 +881,42 @@ std::string CoupledSystem::unknown_name(Index i) const {
   const auto local = static_cast<std::size_t>(i - vehicle_begin());
   return local < vehicle_.unknown_names.size() ? vehicle_.unknown_names[local]
                                                : "vehicle unknown " + std::to_string(local);
+}
+
+}  // namespace monovbi
+
+namespace monovbi {
+
+void CoupledSystem::suspension_forces(double t, const Vector& u, const Vector& v, std::vector<double>& F) const {
+  F.clear();
+  const Index v0 = vehicle_begin();
+  const auto travel = [&](const std::vector<std::pair<Index, double>>& weights, const Vector& x) {
+    double q = 0.0;
+    for (auto [i, w] : weights) q += w * x[v0 + i];
+    return q;
+  };
+  for (const TravelStop& stop : vehicle_.stops) F.push_back(-stop.force(travel(stop.travel, u)).first);
+  if (vehicle_.couplers.empty()) return;
+  const Kinematics& now = kinematics(t);
+  for (std::size_t c = 0; c < vehicle_.couplers.size(); ++c) {
+    const Coupler& coupler = vehicle_.couplers[c];
+    const Kinematics::CouplerGeometry& g = now.couplers[c];
+    F.push_back(coupler.tension_per_acceleration * now.acceleration +
+                coupler.longitudinal_stiffness * travel(coupler.longitudinal, u) +
+                coupler.longitudinal_damping * travel(coupler.longitudinal, v));
+    F.push_back(coupler.lateral_stiffness * (travel(coupler.lateral, u) + g.offset) +
+                coupler.lateral_damping * (travel(coupler.lateral, v) + g.rate));
+  }
+}
+
+std::vector<std::string> CoupledSystem::suspension_force_names() const {
+  std::vector<std::string> names;
+  for (const TravelStop& stop : vehicle_.stops) names.push_back(stop.name + "_fy");
+  for (const Coupler& coupler : vehicle_.couplers) {
+    names.push_back(coupler.name + ".tension");
+    names.push_back(coupler.name + ".fy");
+  }
+  return names;
 }
 
 }  // namespace monovbi

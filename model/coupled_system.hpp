@@ -75,6 +75,14 @@ class CoupledSystem final : public SecondOrderSystem {
   void girder_loads(double t, const Vector& u, const Vector& v, std::vector<GirderLoad>& loads) const;
   /// Names of interaction_forces' entries, in order.
   [[nodiscard]] std::vector<std::string> interaction_force_names() const;
+  /// The suspension's forces in the state (u, v), N, in the order of their names: each bump
+  /// stop's force on its car body along its travel's +y (−F(q): against the travel), then per
+  /// coupler its tension (positive pulling the cars together: the train's quasi-static share
+  /// plus the draft gear) and its lateral force on the rear car along +y.
+  void suspension_forces(double t, const Vector& u, const Vector& v, std::vector<double>& F) const;
+  [[nodiscard]] std::vector<std::string> suspension_force_names() const;
+  /// Whether a bump stop touches in the state u: the equations are then nonlinear in u.
+  [[nodiscard]] bool stops_engaged(const Vector& u) const;
   std::string unknown_name(Index i) const override;
 
   [[nodiscard]] const Bridge& bridge() const { return *bridge_; }
@@ -133,6 +141,18 @@ class CoupledSystem final : public SecondOrderSystem {
     double speed = 0.0, acceleration = 0.0;  // the train's, m/s and m/s²
     // The rolling tyres' slip at this speed: α = gain·(ẏ_rel/slip_speed − ψ − κ·lever).
     double slip_gain = 1.0, slip_speed = 0.0;
+    /// A standing tyre's carcass spring weight, 1 − slip_gain: its lateral stiffness takes
+    /// over as the slip fades (0 at and above the fade speed).
+    double standing_weight = 0.0;
+    /// Per rolling tyre while standing_weight > 0: the running surface's lateral offset from the
+    /// body's frame at its patch (m), a curve's chord offset and the cant's turn.
+    std::vector<double> patch_offsets;
+    /// Per coupler: the relative lateral offset of the ends' frames at the joint (front minus
+    /// rear, m) and its rate (m/s), and each end's frame turn κ·lever (rad, front and rear).
+    struct CouplerGeometry {
+      double offset = 0.0, rate = 0.0, front_turn = 0.0, rear_turn = 0.0;
+    };
+    std::vector<CouplerGeometry> couplers;
     std::vector<SurfaceRow> longitudinal;  // per longitudinal_contacts_ entry: its patch along x
   };
   /// The kinematics at time t, recomputed only when t differs from the last call's.
@@ -178,8 +198,21 @@ class CoupledSystem final : public SecondOrderSystem {
     double cornering = 0.0;  // K_α, N/rad
     double aligning = 0.0;   // K'_α, N·m/rad
     bool grips = false;      // not lifted off (at rest the slip's gain is zero)
+    double carcass = 0.0;    // N/m, a standing tyre's lateral stiffness (weighted as it stands)
   };
   [[nodiscard]] SlipLaw slip_law(std::size_t j) const;
+  /// Rolling tyre j's carcass spring now, k_c (1 − gain) while it grips (N/m): the force on the
+  /// tyre along +y is k·g_c, g_c the surface's lateral displacement at the patch relative to
+  /// the tyre's (the patch sticks), the beam takes −k·g_c; ∂g_c/∂u is (patch row, −lateral weights).
+  [[nodiscard]] double carcass_stiffness(std::size_t j, const Kinematics& now) const;
+  [[nodiscard]] double carcass_compression(std::size_t j, const Kinematics& now, const Vector& u) const;
+  /// r += the bump stops' forces (vehicle rows); terms += their tangent where they touch.
+  void add_stop_forces(const Vector& u, Vector& r) const;
+  /// r += the frame's Coriolis and gyroscopic forces on the curving bodies (VehicleModel::coriolis).
+  void add_frame_rate_forces(const Kinematics& now, const Vector& v, Vector& r) const;
+  /// Visits (row, column, ∂r/∂v) of the forces above, every one whether zero or not (a fixed pattern).
+  template <class Visit>
+  void for_each_frame_rate_term(const Kinematics& now, Visit&& visit) const;
   /// α of rolling tyre j (rad), docs/theory.md §4.1.
   [[nodiscard]] double slip_angle(std::size_t j, const Kinematics& now, const Vector& u, const Vector& v) const;
   /// The slip's gain and speed at train speed v (kSlipFadeSpeed).
@@ -241,8 +274,11 @@ class CoupledSystem final : public SecondOrderSystem {
     Index row, column;
     double by_u, by_v;
   };
+  /// The state's and the switches' vehicle-only terms, appended to terms: the bump stops
+  /// where they touch (their tangent depends on u) and the frame's Coriolis terms.
+  void add_suspension_terms(const Kinematics& now, const Vector& u, std::vector<CouplingTerm>& terms) const;
   /// The contacts' terms at t into coupling_terms_, with the pattern rebuilt if they moved.
-  void generate_coupling_terms(double t) const;
+  void generate_coupling_terms(double t, const Vector& u) const;
   /// A reduced bridge's terms: every contact couples every coordinate, so the coordinate
   /// blocks are summed as dense products (Lᵀ·D·L) and each of their entries is one term.
   void generate_reduced_coupling_terms(const Kinematics& now) const;

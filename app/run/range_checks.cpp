@@ -170,8 +170,9 @@ nlohmann::ordered_json suspension_travel(const std::vector<Peak>& travel) {
                                 bogie_of(roll), roll.time, 1e3 * RangeLimits::roll_travel_rad));
   return {{"kind", "suspension_travel"},
           {"message", fmt::format("suspension: the car body travelled beyond the estimated stops of the secondary "
-                                  "suspension over {} bogies, up to {} relative to the bogie; the model has no bump "
-                                  "stops (its air springs stay linear), so motion beyond them is outside its range "
+                                  "suspension over {} bogies, up to {} relative to the bogie: laterally the body then rides on its "
+                                  "modelled bump stops (vehicle.parameters.lateral_stop_*, whose forces output.suspension "
+                                  "writes), in roll beyond the air springs' stroke, which the model does not limit "
                                   "(docs/output.md, \"Warnings\")",
                                   beyond.size(), fmt::join(parts, " and "))},
           {"count", beyond.size()},

@@ -130,6 +130,7 @@ Simulation::Simulation(const Scenario& scenario) : scenario_(scenario) {
                                   [](const Probe& probe) { return probe.source == Probe::Source::recovered; });
   add_force_sums();
   add_travel_probes();
+  add_suspension_columns();
   if (scenario.output.bridge_forces || !scenario.output.sections.empty())
     bridge_forces_ = std::make_unique<const BridgeForces>(*bridge_, recovery_, reported_spans_,
                                                           scenario.output.bridge_forces, scenario.output.sections);
@@ -274,6 +275,12 @@ void Simulation::add_travel_probes() {
     }
 }
 
+void Simulation::add_suspension_columns() {
+  if (scenario_.vehicle.type != VehicleType::monorail) return;
+  if (!scenario_.output.suspension.value_or(scenario_.vehicle.coupling.couplers.has_value())) return;
+  suspension_columns_ = system_->suspension_force_names();
+}
+
 std::vector<std::string> Simulation::probe_columns() const {
   std::vector<std::string> columns;
   for (const Probe& probe : probes_) columns.push_back(probe.column);
@@ -328,6 +335,7 @@ class StaticSolver {
       if (lu_.info() != Eigen::Success)
         throw SolverError(t, "", "STATIC_EQUILIBRIUM", fmt::format("static equilibrium at t = {} s: singular stiffness", t));
       u = lu_.solve(-r);
+      if (system_.stops_engaged(u)) u = newton(t, u);
       if (!modes_from_signs(system_, t, u, zero)) return u;
     }
     throw SolverError(t, "", "STATIC_EQUILIBRIUM",
@@ -335,6 +343,28 @@ class StaticSolver {
   }
 
  private:
+  /// Newton's method from the linear solution u once a bump stop touches: the stops' force is
+  /// C¹ and convex in the travel, so it converges from there in a few iterations.
+  Vector newton(double t, Vector u) {
+    const Index n = system_.size();
+    const Vector zero = Vector::Zero(n);
+    Vector r(n);
+    for (int iteration = 0; iteration < kMaxNewtonIterations; ++iteration) {
+      system_.residual(t, u, zero, zero, r);
+      system_.tangent(t, u, zero, {0.0, 0.0, 1.0}, K_);
+      lu_.factorize(K_);
+      if (lu_.info() != Eigen::Success)
+        throw SolverError(t, "", "STATIC_EQUILIBRIUM", fmt::format("static equilibrium at t = {} s: singular stiffness", t));
+      const Vector step = lu_.solve(-r);
+      u += step;
+      if (step.lpNorm<Eigen::Infinity>() <= 1e-12 * std::max(u.lpNorm<Eigen::Infinity>(), 1e-3)) return u;
+    }
+    throw SolverError(t, "", "STATIC_EQUILIBRIUM",
+                      fmt::format("static equilibrium at t = {} s: Newton's method on the bump stops did not converge "
+                                  "in {} iterations", t, kMaxNewtonIterations));
+  }
+  static constexpr int kMaxNewtonIterations = 50;
+
   CoupledSystem& system_;
   SparseMatrix K_;
   Eigen::SparseLU<SparseMatrix> lu_;
@@ -381,6 +411,10 @@ std::vector<std::pair<std::string, std::string_view>> Simulation::history_layout
   if (bridge_forces_)
     for (std::size_t k = 0; k < bridge_forces_->columns().size(); ++k)
       layout.emplace_back(bridge_forces_->columns()[k], bridge_forces_->units()[k]);
+  if (!suspension_columns_.empty()) {
+    for (const Probe& probe : travel_probes_) layout.emplace_back(probe.column, probe.unit());
+    for (const std::string& column : suspension_columns_) layout.emplace_back(column, si::newton);
+  }
   return layout;
 }
 
@@ -459,6 +493,12 @@ void Simulation::record(const CoupledSystem& system, double t, const Vector& u, 
     }
   }
   if (bridge_forces_) bridge_forces_->read(recovered, row);
+  if (!suspension_columns_.empty()) {
+    for (const Probe& probe : travel_probes_) row.push_back(probe.read(u, v, a));
+    std::vector<double> forces;
+    system.suspension_forces(t, u, v, forces);
+    row.insert(row.end(), forces.begin(), forces.end());
+  }
   result.history.rows.push_back(std::move(row));
   for (std::size_t j = 0; j < travel_probes_.size(); ++j)
     if (const double value = travel_probes_[j].read(u, v, a); std::abs(value) > std::abs(result.suspension_travel[j].value))

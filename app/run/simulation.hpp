@@ -149,6 +149,10 @@ class Simulation {
     std::vector<std::pair<std::size_t, double>> terms;
   };
   std::vector<ForceSum> force_sums_;
+  /// output.suspension: the history's columns of CoupledSystem::suspension_forces, after the
+  /// travel probes' (empty: none).
+  std::vector<std::string> suspension_columns_;
+  void add_suspension_columns();
   /// The bridge's state for its forces and sensor displacements (null on a rigid track).
   std::shared_ptr<const ForceRecovery> recovery_;
   bool recovered_probes_ = false;  // a probe reads the recovered displacement

@@ -25,8 +25,9 @@ VehicleModel make_vehicle(const VehicleSpec& spec, const BridgeSpec& bridge) {
   VehicleModel vehicle = [&] {
     switch (spec.type) {
       case VehicleType::monorail: {
-        VehicleModel train = make_monorail_train(monorail_cars(spec), spec.speed, bridge.outline.depth / 2);
+        VehicleModel train = make_monorail_train(monorail_cars(spec), spec.speed, bridge.outline.depth / 2, spec.coupling);
         for (ContactPoint& contact : train.contacts) contact.unilateral = spec.unilateral_tyres;
+        train.coriolis = spec.coriolis;
         return train;
       }
       case VehicleType::moving_force: return make_moving_force(spec.force, spec.speed);

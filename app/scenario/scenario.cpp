@@ -421,6 +421,42 @@ std::optional<double> speed_pair(KeyReader& keys, const std::string& key, std::s
   return value;
 }
 
+/// [vehicle.couplers] (docs/scenario.md): couplers between the cars when the table is
+/// there, and [vehicle.motion]'s failed_brakes, which need them.
+void read_couplers(KeyReader& keys, VehicleSpec& vehicle) {
+  if (const toml::node* table = keys.find("vehicle.couplers")) {
+    if (!table->is_table()) keys.fail("vehicle.couplers", "expected a table ([vehicle.couplers])");
+    if (vehicle.cars < 2)
+      keys.fail("vehicle.couplers", fmt::format("couplers need a train of at least two cars (vehicle.cars = {})", vehicle.cars));
+    CouplerParameters couplers;
+    for (const std::string& name : coupler_parameter_names()) {
+      const std::string key = "vehicle.couplers." + name;
+      const auto value = keys.optional_number(key, "SI");
+      if (!value) continue;
+      const bool may_be_zero = name != "height";
+      if (*value < 0.0 || (*value == 0.0 && !may_be_zero))
+        keys.fail(key, may_be_zero ? "must not be negative" : "must be positive (m above the running surface)");
+      *coupler_parameter(couplers, name) = *value;
+    }
+    vehicle.coupling.couplers = couplers;
+  }
+  const auto failed = keys.optional_numbers("vehicle.motion.failed_brakes", "car numbers from 1");
+  if (!failed) return;
+  if (!vehicle.coupling.couplers)
+    keys.fail("vehicle.motion.failed_brakes", "a failed brake needs couplers ([vehicle.couplers]): the other cars brake its car through them");
+  for (double car : *failed) {
+    if (car != std::floor(car) || car < 1 || car > vehicle.cars)
+      keys.fail("vehicle.motion.failed_brakes", fmt::format("{} is not a car of the train (1 to {})", car, vehicle.cars));
+    const int index = static_cast<int>(car) - 1;
+    if (std::find(vehicle.coupling.failed_brakes.begin(), vehicle.coupling.failed_brakes.end(), index) !=
+        vehicle.coupling.failed_brakes.end())
+      keys.fail("vehicle.motion.failed_brakes", fmt::format("car {} is listed twice", index + 1));
+    vehicle.coupling.failed_brakes.push_back(index);
+  }
+  if (static_cast<int>(vehicle.coupling.failed_brakes.size()) == vehicle.cars)
+    keys.fail("vehicle.motion.failed_brakes", "every car's brake has failed: nothing can change the train's speed");
+}
+
 /// [vehicle.motion] (docs/scenario.md): the law, and the key that sets its top speed.
 std::string read_motion(KeyReader& keys, VehicleSpec& vehicle, const std::filesystem::path& file) {
   const auto kind = keys.optional_string("vehicle.motion.kind");
@@ -553,16 +589,23 @@ void read_vehicle(KeyReader& keys, VehicleSpec& vehicle, const std::filesystem::
       if (!unilateral->is_boolean()) keys.fail("vehicle.unilateral_tyres", "expected true or false");
       vehicle.unilateral_tyres = unilateral->value<bool>().value();
     }
+    if (auto coriolis = keys.find("vehicle.coriolis")) {
+      if (!coriolis->is_boolean()) keys.fail("vehicle.coriolis", "expected true or false");
+      vehicle.coriolis = coriolis->value<bool>().value();
+    }
     for (const std::string& name : monorail_parameter_names()) {
       const std::string key = "vehicle.parameters." + name;
       const auto value = keys.optional_number(key, "SI");
       if (!value) continue;
       const bool may_be_zero = name.ends_with("_damping") || name.ends_with("_preload") || name == "passenger_mass" ||
-                               name == "cornering_stiffness" || name == "aligning_stiffness";
+                               name == "cornering_stiffness" || name == "aligning_stiffness" ||
+                               name == "anti_roll_stiffness" || name == "lateral_stop_clearance" ||
+                               name == "carcass_lateral_stiffness";
       if (*value < 0.0 || (*value == 0.0 && !may_be_zero))
         keys.fail(key, may_be_zero ? "must not be negative" : "must be positive");
       vehicle.parameters.emplace_back(name, *value);
     }
+    read_couplers(keys, vehicle);
   } else if (vehicle.type == VehicleType::sprung_mass) {
     vehicle.mass = checked(keys, "vehicle.mass", keys.number("vehicle.mass", "kg"), positive, "must be positive");
     vehicle.stiffness = checked(keys, "vehicle.stiffness", keys.number("vehicle.stiffness", "N/m"), positive,
@@ -985,6 +1028,10 @@ void read_output(KeyReader& keys, OutputSpec& output, const BridgeSpec& bridge) 
     if (!forces->is_boolean()) keys.fail("output.bridge_forces", "expected true or false");
     output.bridge_forces = forces->value<bool>().value();
   }
+  if (auto suspension = keys.find("output.suspension")) {
+    if (!suspension->is_boolean()) keys.fail("output.suspension", "expected true or false");
+    output.suspension = suspension->value<bool>().value();
+  }
   if (auto tyres = keys.find("output.tyres")) {
     if (!tyres->is_boolean()) keys.fail("output.tyres", "expected true or false");
     output.tyres = tyres->value<bool>().value();
@@ -1215,13 +1262,19 @@ Scenario load_scenario(toml::table root, const std::filesystem::path& file, cons
     read_vehicle(keys, scenario.vehicle, file);
     if (scenario.vehicle.type == VehicleType::monorail) {
       // Tyre heights must lie on the girder's side faces.
-      MonorailCarParameters car;
-      for (const auto& [name, value] : scenario.vehicle.parameters) *monorail_parameter(car, name) = value;
+      MonorailCarParameters car = monorail_cars(scenario.vehicle).front();
       for (const char* name : {"guide_depth", "stabilising_depth"})
         if (!(*monorail_parameter(car, name) < scenario.bridge.outline.depth))
           keys.fail(std::string("vehicle.parameters.") + name,
                     fmt::format("{} m below the running surface lies outside the {} m deep girder "
                                 "(bridge.section.depth)", *monorail_parameter(car, name), scenario.bridge.outline.depth));
+      // A bump stop softer than the air springs it backs would not stop anything.
+      const double suspension = 2 * car.air_lateral_stiffness;  // per bogie
+      if (car.lateral_stop_stiffness < suspension)
+        keys.fail("vehicle.parameters.lateral_stop_stiffness",
+                  fmt::format("{} N/m is below the secondary suspension's own lateral stiffness per bogie, {} N/m "
+                              "(2 × air_lateral_stiffness): a stop must be stiffer than the springs it limits",
+                              car.lateral_stop_stiffness, suspension));
     }
   });
   const BuiltInDefaults defaults = built_in_defaults(scenario.vehicle.type);

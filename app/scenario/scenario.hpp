@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "model/bridge/bridge.hpp"
+#include "model/vehicle/monorail.hpp"
 #include "model/vehicle/motion_law.hpp"
 #include "model/bridge/reduced_bridge.hpp"
 #include "solvers/integrator.hpp"
@@ -46,6 +47,9 @@ struct VehicleSpec {
   double passenger_mass = 50.0;     ///< kg per person
   std::vector<std::pair<std::string, double>> parameters;  ///< [vehicle.parameters] overrides, all cars
   bool unilateral_tyres = false;    ///< tyres cannot pull: they lift off (docs/theory.md §4.2)
+  /// [vehicle.couplers] and [vehicle.motion] failed_brakes (0-based cars here, 1-based in the file)
+  TrainCoupling coupling{};
+  bool coriolis = false;            ///< the curvilinear frame's Coriolis terms (docs/theory.md §6)
   double speed = 0.0;      ///< m/s, at t = 0
   /// How the train moves: vehicle.speed's constant speed, or [vehicle.motion]'s law.
   MotionLaw motion = MotionLaw::constant(0.0);
@@ -117,6 +121,9 @@ struct OutputSpec {
   std::vector<SectionObservation> sections;
   /// The bearings' reactions and the pier bases' forces and moments as history columns.
   bool bridge_forces = false;
+  /// A monorail's suspension as history columns (output.suspension): each bogie's secondary
+  /// travel and lateral stop force, each coupler's forces. Unset: on with couplers.
+  std::optional<bool> suspension;
   /// tyres.csv (output.tyres); summary.json keeps the tyres' extremes either way.
   bool tyres = true;
   HistoryFile history = HistoryFile::csv;

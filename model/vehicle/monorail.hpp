@@ -10,6 +10,7 @@
 // [S] sourced, [D] derived from sourced values, [E] an engineering estimate to replace
 // with real data.
 
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -66,9 +67,51 @@ struct MonorailCarParameters {
   double air_lateral_stiffness = 0.25e6;   ///< N/m [D]
   double air_vertical_damping = 30.0e3;    ///< N·s/m [E]
   double air_lateral_damping = 30.0e3;     ///< N·s/m [E]
+  // Secondary suspension's limits (per bogie; docs/provenance.md for the estimates)
+  /// N·m/rad: the anti-roll bar's torsional stiffness between body and bogie. The source
+  /// paper's car has none, and the preset keeps it so (0); kEstimatedAntiRollStiffness is
+  /// the estimate for a real car [E] (docs/vehicle.md, "Limits of the suspension").
+  double anti_roll_stiffness = 0.0;
+  /// m: the free lateral travel of the body over the bogie at the air springs' height, either
+  /// way, before the lateral bump stop touches [E] (the upper end of 20–40 mm)
+  double lateral_stop_clearance = 0.040;
+  /// N/m: the lateral bump stop's stiffness once fully engaged [E]
+  double lateral_stop_stiffness = 2.0e6;
+  /// m: the stop's travel from first touch to full stiffness (a progressive rubber stop) [E]
+  double lateral_stop_ramp = 0.010;
+  /// N/m per running tyre: the carcass' lateral stiffness of a standing tyre [E]
+  double carcass_lateral_stiffness = 0.5e6;
 
   [[nodiscard]] double body_mass() const { return empty_mass - 2 * bogie_mass + passenger_mass; }
   [[nodiscard]] double total_mass() const { return empty_mass + passenger_mass; }
+};
+
+/// N·m/rad per bogie [E]: an anti-roll bar for the preset's car, which brings the body's roll
+/// over its bogies per unit of lateral acceleration to that of metro cars with bars
+/// (docs/vehicle.md, "Limits of the suspension").
+inline constexpr double kEstimatedAntiRollStiffness = 1.5e6;
+
+/// The couplers between neighbouring cars (docs/vehicle.md, "Couplers"): draft gears along
+/// the track, a centring spring across it, at one height. All values are estimates [E].
+struct CouplerParameters {
+  double height = 1.0;                    ///< m above the running surface [E], at the underframe
+  double longitudinal_stiffness = 10.0e6; ///< N/m, draft gear [E]: about 300 kN over 30 mm
+  double longitudinal_damping = 20.0e3;   ///< N·s/m, draft gear [E]
+  double lateral_stiffness = 0.2e6;       ///< N/m, centring spring and gangway [E]
+  double lateral_damping = 0.0;           ///< N·s/m [E]: no inter-car damper
+};
+
+/// The couplers' parameters by name ("height", "longitudinal_stiffness", …), as
+/// monorail_parameter() for a car; nullptr for another name.
+double* coupler_parameter(CouplerParameters& couplers, std::string_view name);
+const std::vector<std::string>& coupler_parameter_names();
+
+/// How a train is coupled and braked: couplers between its cars (none: independent cars, as
+/// in the source paper), and the cars (0-based) whose brakes have failed, whose share of a
+/// speed change the others' running tyres take through the couplers.
+struct TrainCoupling {
+  std::optional<CouplerParameters> couplers{};
+  std::vector<int> failed_brakes{};
 };
 
 /// The preset `chongqing-jiaoxin` (Hitachi large straddle type, Chongqing Line 2 =
@@ -93,14 +136,14 @@ inline constexpr int kFrontBogie = 5, kRearBogie = 10;
 /// rear-left, rear-right), 2 stabilising (left, right).
 enum class TyreKind { running, guide, stabilising };
 
-/// A train of independent cars in travel order (no couplers), spaced by their body
-/// lengths; the leading contact is car 1's front guide tyre. Its contacts are the tyres'
+/// A train of cars in travel order, spaced by their body lengths, independent or coupled
+/// (`coupling`); the leading contact is car 1's front guide tyre. Its contacts are the tyres'
 /// radial spring–dampers (running tyres on the running surface, guide and stabilising
 /// tyres on the side faces, with preload), and its bodies are the car bodies.
 /// `axis_depth` is the running surface's height above the girder's centroid (half the
 /// beam's depth), for the curve terms' lever arms.
 VehicleModel make_monorail_train(const std::vector<MonorailCarParameters>& cars, double speed,
-                                 double axis_depth = 0.75);
+                                 double axis_depth = 0.75, const TrainCoupling& coupling = {});
 
 /// Index of car c's (0-based) body DOF d, bogie b (0 front, 1 rear) DOF d in the train.
 [[nodiscard]] inline Index monorail_body_dof(int car, int dof) { return car * kMonorailDofsPerCar + dof; }

@@ -2,6 +2,7 @@
 // Vehicle models in their own unknowns: diagonal mass, internal suspension stiffness and
 // damping, and the contact points through which they load the bridge.
 
+#include <cmath>
 #include <string>
 #include <utility>
 #include <vector>
@@ -75,6 +76,64 @@ struct RollingTyre {
   Index heading = -1;               ///< vehicle-local yaw unknown of the tyre's body
   double cornering_stiffness = 0.0;  ///< K_α, N/rad
   double aligning_stiffness = 0.0;   ///< K'_α, N·m/rad
+  /// N/m: the carcass' lateral stiffness of a standing tyre, whose patch sticks to the
+  /// surface. It takes over as the slip forces fade out below CoupledSystem::kSlipFadeSpeed
+  /// (weight 1 − v/v_fade), so that a bogie stands on its tyres (docs/theory.md §4.1); 0: none.
+  double carcass_stiffness = 0.0;
+};
+
+/// A bump stop on a travel of the suspension: free within ±clearance, then a progressive
+/// spring whose stiffness grows linearly from 0 to `stiffness` over `ramp` and stays there
+/// (docs/theory.md §6, "Lateral stops"). Its force, F(q) with q the travel, is C¹: the
+/// adaptive integrators and the Newton iterations see a continuous tangent.
+struct TravelStop {
+  std::string name{};  ///< e.g. "car1.bogie2.lateral_stop"
+  /// The travel q = Σ weight·u over the vehicle's unknowns (vehicle-local indices), m.
+  std::vector<std::pair<Index, double>> travel{};
+  double clearance = 0.0;  ///< m, free travel either way
+  double stiffness = 0.0;  ///< N/m, once fully engaged
+  double ramp = 0.0;       ///< m, travel past the clearance over which the stiffness builds up (> 0)
+
+  /// The stop's force F(q) against the travel (N, the sign of q) and its derivative dF/dq.
+  [[nodiscard]] std::pair<double, double> force(double q) const {
+    const double e = std::abs(q) - clearance;
+    if (e <= 0.0) return {0.0, 0.0};
+    const double sign = q > 0.0 ? 1.0 : -1.0;
+    if (e < ramp) return {sign * stiffness * e * e / (2 * ramp), stiffness * e / ramp};
+    return {sign * stiffness * (e - ramp / 2), stiffness};
+  }
+  /// Its potential energy at travel q (J), ∫F dq from 0.
+  [[nodiscard]] double energy(double q) const {
+    const double e = std::abs(q) - clearance;
+    if (e <= 0.0) return 0.0;
+    if (e < ramp) return stiffness * e * e * e / (6 * ramp);
+    return stiffness * (e * e / 2 - ramp * e / 2 + ramp * ramp / 6);
+  }
+};
+
+/// A coupler between two neighbouring car bodies, at their facing ends: its lateral
+/// spring–damper acts on the ends' lateral displacement relative to each other, measured from
+/// the track's centreline at the joint (a curve puts each end off its body's frame by the
+/// chord offset, docs/theory.md §6, "Couplers"). Its longitudinal force is the train's
+/// quasi-static share of the speed change plus its draft gear's spring on the ends' pitch
+/// travel (the cars have no longitudinal unknowns); both springs are in the vehicle's
+/// stiffness and damping, this record serves the curve's offsets and the output.
+struct Coupler {
+  std::string name{};  ///< "coupler1" between cars 1 and 2
+  Index front_body = 0, rear_body = 0;  ///< vehicle-local first unknowns of the two bodies
+  double front_lever = 0.0;  ///< m, the joint ahead of the front body's centre of gravity (< 0: behind it)
+  double rear_lever = 0.0;   ///< m, the joint ahead of the rear body's centre of gravity (> 0)
+  double front_offset = 0.0, rear_offset = 0.0;  ///< m, the bodies' offsets behind the leading contact
+  double height = 0.0;       ///< m, the joint above the girder's centroid axis (the cant axis)
+  /// The ends' relative lateral travel (front minus rear, m) and their relative longitudinal
+  /// travel (front minus rear, m) as weights over the vehicle's unknowns.
+  std::vector<std::pair<Index, double>> lateral{}, longitudinal{};
+  double lateral_stiffness = 0.0, lateral_damping = 0.0;            ///< N/m, N·s/m
+  double longitudinal_stiffness = 0.0, longitudinal_damping = 0.0;  ///< N/m, N·s/m
+  /// kg: the coupler's tension per unit acceleration of the train (N per m/s²): the
+  /// braking or traction force it passes between cars whose own shares differ from their
+  /// masses' (a failed brake), positive pulling the cars together.
+  double tension_per_acceleration = 0.0;
 };
 
 /// A rigid body moving with the train in the curvilinear track frame, whose curve terms
@@ -86,6 +145,7 @@ struct CurvingBody {
   double mass = 0.0;        ///< kg
   double roll_inertia = 0.0, yaw_inertia = 0.0;  ///< kg·m²
   double height = 0.0;      ///< m, centre of gravity above the girder's centroid axis (the cant axis)
+  double pitch_inertia = 0.0;  ///< kg·m², for the frame's gyroscopic terms
 };
 
 /// A rigid body whose accelerations are reported (car{k}.az, car{k}.ay): the vehicle-local
@@ -123,6 +183,11 @@ struct VehicleModel {
   /// gravity (the unknowns have no longitudinal motion). At acceleration a, unknown i gets
   /// a·coefficient (docs/theory.md §4.3).
   std::vector<std::pair<Index, double>> tangential_loads;
+  std::vector<TravelStop> stops;      ///< the suspension's bump stops (monorail: lateral, per bogie)
+  std::vector<Coupler> couplers;      ///< between neighbouring cars, in travel order; empty: none
+  /// The curvilinear frame's Coriolis and gyroscopic terms on the curving bodies: forces
+  /// linear in their velocities, off by default as in the source paper (docs/theory.md §6).
+  bool coriolis = false;
 
   [[nodiscard]] Index unknowns() const { return static_cast<Index>(mass.size()); }
   /// m: distance from the leading to the trailing contact.
