@@ -199,13 +199,48 @@ TEST(CarLimits, SteadyCurvingTravelIsTheClosedFormWithAndWithoutTheStops) {
       (2 * p.air_lateral_stiffness * mid + stop.force(mid).first < load ? lo : hi) = mid;
     }
     const double expected = (lo + hi) / 2;
+    // The body's roll over its bogies: the springs' and the stop's lateral force, M a_u in all,
+    // acts at the air springs' height, h_s − h_b from its centre of gravity.
+    const double K_rho = 4 * p.air_vertical_stiffness * p.air_spring_half_spacing * p.air_spring_half_spacing +
+                         2 * p.anti_roll_stiffness;
+    const double rho = (p.air_spring_height - p.body_cg_height) * p.body_mass() * a_u / K_rho;
     for (int bogie = 0; bogie < 2; ++bogie) {
-      const double q = travel(monorail_secondary_travel(p, 0, bogie).lateral, system, u);
-      EXPECT_NEAR(q, expected, 1e-9 * std::abs(expected)) << "R = " << radius << " m, " << speed_kmh << " km/h";
+      const SecondaryTravel secondary = monorail_secondary_travel(p, 0, bogie);
+      EXPECT_NEAR(travel(secondary.lateral, system, u), expected, 1e-9 * std::abs(expected))
+          << "R = " << radius << " m, " << speed_kmh << " km/h";
+      EXPECT_NEAR(travel(secondary.roll, system, u), rho, 1e-9 * std::abs(rho)) << "R = " << radius << " m, " << speed_kmh << " km/h";
     }
     std::cout << "R = " << radius << " m at " << speed_kmh << " km/h: a_u = " << a_u << " m/s², travel "
               << 1e3 * expected << " mm (clearance " << 1e3 * p.lateral_stop_clearance << " mm)\n";
   }
+}
+
+// A train braking to a stop: below 1 m/s the slip forces fade out and the carcass springs in,
+// both with weights continuous in v, so no force jumps as it passes 1 m/s. At a fixed state
+// (u, v) off equilibrium, every entry of the residual (every force on every unknown) and every
+// tyre force changes by O(ε) across the fade speed: from ε = 1e-3 s to 1e-6 s the change falls
+// with ε (a jump would stay).
+TEST(CarLimits, NoForceJumpsWhereTheTyresStopRolling) {
+  std::vector<MonorailCarParameters> cars = {real_cars()[0]};
+  VehicleModel train = make_monorail_train(cars, 10.0);
+  train.motion = MotionLaw::uniform(10.0, -1.0, 0.0, 0.0, INFINITY);  // 1 m/s at t = 9 s
+  const CoupledSystem system(viaduct(canted_arc()), std::move(train), /*rigid_bridge=*/true);
+  const Index n = system.size(), v0 = system.vehicle_begin();
+  Vector u = Vector::Zero(n), v = Vector::Zero(n);
+  for (Index i = v0; i < n; ++i) u[i] = 1e-3 * std::sin(1.7 * static_cast<double>(i)), v[i] = 1e-2 * std::cos(0.9 * static_cast<double>(i));
+  const auto change = [&](double eps) {
+    Vector r_before(n), r_after(n), F_before, F_after;
+    const Vector a = Vector::Zero(n);
+    system.residual(9.0 - eps, u, v, a, r_before);
+    system.interaction_forces(9.0 - eps, u, v, F_before);
+    system.residual(9.0 + eps, u, v, a, r_after);
+    system.interaction_forces(9.0 + eps, u, v, F_after);
+    return std::pair{(r_after - r_before).lpNorm<Eigen::Infinity>(), (F_after - F_before).lpNorm<Eigen::Infinity>()};
+  };
+  const auto coarse = change(1e-3), fine = change(1e-6);
+  EXPECT_GT(coarse.first, 0.0) << "the fade changes the forces";
+  EXPECT_LT(fine.first, 1e-2 * coarse.first) << "residual: a jump at 1 m/s";
+  EXPECT_LT(fine.second, 1e-2 * coarse.second) << "tyre forces: a jump at 1 m/s";
 }
 
 // Couplers carry a failed brake's share: car 2's running tyres push nothing along the track,
