@@ -244,6 +244,9 @@ const CoupledSystem::Kinematics& CoupledSystem::kinematics(double t) const {
     const TrackGeometry g = track_geometry(station(vehicle_.rolling_tyres[j].contact, t) - a);
     now.patch_offsets[j] = -g.curvature * a * a / 2 - g.cant_rate * a * rolling_patches_[j].offset_z;
   }
+  for (const StandingReference& reference : standing_references_)
+    if (!now.patch_offsets.empty() && t >= reference.t_begin && t <= reference.t_end)
+      for (std::size_t j = 0; j < tyres; ++j) now.patch_offsets[j] -= reference.patch[j];
   now.bodies.clear();
   for (const CurvingBody& body : vehicle_.curving_bodies)
     now.bodies.push_back(track_geometry(vehicle_.motion.station(t) - body.offset));
@@ -313,6 +316,25 @@ void CoupledSystem::add_stop_forces(const Vector& u, Vector& r) const {
     if (F == 0.0) continue;  // free: nothing added, not even a zero
     for (auto [i, w] : stop.travel) r[v0 + i] += F * w;  // r = … − f, f = −F·∂q/∂u
   }
+}
+
+void CoupledSystem::set_standing_references(std::vector<StandingReference> references) {
+  for (const StandingReference& reference : references)
+    if (reference.patch.size() != vehicle_.rolling_tyres.size() || !(reference.t_end >= reference.t_begin))
+      throw std::invalid_argument("a standing reference needs t_end >= t_begin and one displacement per rolling tyre");
+  standing_references_ = std::move(references);
+  kinematics_.t = std::numeric_limits<double>::quiet_NaN();  // the offsets change
+}
+
+std::vector<double> CoupledSystem::carcass_compressions(double t, const Vector& u) const {
+  const Kinematics& now = kinematics(t);
+  std::vector<double> g(vehicle_.rolling_tyres.size(), 0.0);
+  if (now.patch_offsets.empty()) return g;
+  for (std::size_t j = 0; j < g.size(); ++j) g[j] = carcass_compression(j, now, u);
+  for (const StandingReference& reference : standing_references_)  // undo the reference
+    if (t >= reference.t_begin && t <= reference.t_end)
+      for (std::size_t j = 0; j < g.size(); ++j) g[j] += reference.patch[j];
+  return g;
 }
 
 bool CoupledSystem::stops_engaged(const Vector& u) const {

@@ -83,6 +83,20 @@ class CoupledSystem final : public SecondOrderSystem {
   [[nodiscard]] std::vector<std::string> suspension_force_names() const;
   /// Whether a bump stop touches in the state u: the equations are then nonlinear in u.
   [[nodiscard]] bool stops_engaged(const Vector& u) const;
+  /// Where the running tyres' patches stick while the train stands (below kSlipFadeSpeed):
+  /// between t_begin and t_end each carcass spring acts on its patch's lateral displacement
+  /// relative to the surface (g_c, carcass_compressions) minus `patch[j]`, the displacement at
+  /// which it stuck. Without one the springs act from the unknowns' zero. The application sets
+  /// them from the static state where the train stands (docs/vehicle.md, "Limits of the
+  /// suspension"): the physics keeps no memory of the run.
+  struct StandingReference {
+    double t_begin = 0.0, t_end = 0.0;  // s
+    std::vector<double> patch;          // m, per rolling tyre
+  };
+  void set_standing_references(std::vector<StandingReference> references);
+  /// g_c of every rolling tyre at t in the state u (m): the surface's lateral displacement at
+  /// the patch relative to the tyre's, reference not subtracted.
+  [[nodiscard]] std::vector<double> carcass_compressions(double t, const Vector& u) const;
   std::string unknown_name(Index i) const override;
 
   [[nodiscard]] const Bridge& bridge() const { return *bridge_; }
@@ -293,6 +307,7 @@ class CoupledSystem final : public SecondOrderSystem {
   // CoupledSystem is not to be shared by two runs or threads at once (each sweep case builds
   // its own).
   std::vector<char> lifted_;
+  std::vector<StandingReference> standing_references_;
   mutable Kinematics kinematics_;
   mutable TangentPattern tangent_pattern_;
   mutable std::vector<CouplingTerm> coupling_terms_;

@@ -1,12 +1,14 @@
 #!/usr/bin/python3
 """Plots a braking run (scenarios/jiaoxin-braking.toml): the train's speed and station, the
-longitudinal bearing and pier-base reactions, and span 2's mid-span accelerations.
+longitudinal bearing and pier-base reactions, span 2's mid-span accelerations, and the
+couplers' tensions when the train has couplers.
 
 Usage: /usr/bin/python3 scripts/plot_braking.py [-o OUT.png] [--span N] DIR [DIR ...]
 
 Each DIR is a `monovbi run ... --out DIR` folder (history.csv, summary.json; the run needs
 `output.bridge_forces = true`). The first folder is drawn in full lines, the others dashed
-on top of it, labelled by their integrator. Default output: DIR/braking.png of the first.
+on top of it, labelled by their integrator (by their folder where two share one). Default
+output: DIR/braking.png of the first.
 """
 import argparse
 import json
@@ -37,8 +39,11 @@ def main():
     args = parser.parse_args()
 
     runs = [load(folder) for folder in args.runs]
-    fig, axes = plt.subplots(4, 1, figsize=(8, 9), sharex=True)
-    speed, forces, az, ay = axes
+    solvers = [label for _, label in runs]
+    runs = [(h, label if solvers.count(label) == 1 else folder.name) for (h, label), folder in zip(runs, args.runs)]
+    coupled = any(c.endswith(".tension") for h, _ in runs for c in h.dtype.names)
+    fig, axes = plt.subplots(5 if coupled else 4, 1, figsize=(8, 11 if coupled else 9), sharex=True)
+    speed, forces, az, ay = axes[:4]
     station = speed.twinx()
     styles = ["-", "--", ":", "-."]
     for r, (h, label) in enumerate(runs):
@@ -54,6 +59,9 @@ def main():
         mid = f"span{args.span}.mid"
         az.plot(t, h[f"{mid}.az"], f"C{r}", ls=ls, lw=lw, label=label)
         ay.plot(t, h[f"{mid}.ay"], f"C{r}", ls=ls, lw=lw, label=label)
+        if coupled:
+            for k, c in enumerate(c for c in names if c.startswith("coupler") and c.endswith(".tension")):
+                axes[4].plot(t, 1e-3 * h[c], f"C{k}", ls=ls, lw=lw, label=f"{c.split('.')[0]} ({label})")
 
     h, _ = runs[0]
     stopped = np.flatnonzero(h["train.v"] <= 0.0)
@@ -70,7 +78,11 @@ def main():
     az.set_title(f"span {args.span} mid-span vertical acceleration")
     ay.set_ylabel("ay (m/s²)")
     ay.set_title(f"span {args.span} mid-span lateral acceleration")
-    ay.set_xlabel("time t (s)")
+    if coupled:
+        axes[4].set_ylabel("tension (kN)")
+        axes[4].set_title("couplers: tension (+) or compression (−) between the cars")
+        axes[4].legend(fontsize=7, ncol=2, loc="best")
+    axes[-1].set_xlabel("time t (s)")
     if len(runs) > 1:
         az.legend(fontsize=8)
         ay.legend(fontsize=8)

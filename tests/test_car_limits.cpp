@@ -12,6 +12,7 @@
 #include "model/vehicle/monorail.hpp"
 #include "solvers/integrator.hpp"
 #include "tests/support/sections.hpp"
+#include "tests/support/tangent_check.hpp"
 
 namespace monovbi {
 namespace {
@@ -241,6 +242,55 @@ TEST(CarLimits, NoForceJumpsWhereTheTyresStopRolling) {
   EXPECT_GT(coarse.first, 0.0) << "the fade changes the forces";
   EXPECT_LT(fine.first, 1e-2 * coarse.first) << "residual: a jump at 1 m/s";
   EXPECT_LT(fine.second, 1e-2 * coarse.second) << "tyre forces: a jump at 1 m/s";
+}
+
+// The new forces' tangents are the residual's derivatives: the stops where they touch (their
+// tangent depends on u), the carcass springs half faded in (0.5 m/s), the couplers on a curve
+// and the frame's Coriolis terms, on the finite-element and on the reduced bridge. The
+// stops' law is C¹ with a jump in its second derivative at the ramp's ends, which the state
+// keeps away from; the central differences' error is then O(h² F''') + round-off.
+TEST(CarLimits, TangentIsTheResidualsDerivativeWithStopsCarcassCouplersAndCoriolis) {
+  std::vector<MonorailCarParameters> cars = real_cars();
+  cars.resize(2);
+  const auto bridge = viaduct(canted_arc());
+  for (bool reduced : {false, true}) {
+    VehicleModel train = make_monorail_train(cars, 0.5, 0.75, TrainCoupling{CouplerParameters{}, {}});
+    for (ContactPoint& contact : train.contacts) contact.offset -= 35.0;  // on the bridge
+    train.coriolis = true;
+    const CoupledSystem system(bridge, std::move(train), false, nullptr,
+                               reduced ? std::make_shared<const ReducedBridge>(bridge, ReductionSpec{}) : nullptr);
+    const Index n = system.size(), v0 = system.vehicle_begin();
+    Vector u = Vector::Zero(n), v = Vector::Zero(n);
+    for (Index i = 0; i < n; ++i) {
+      u[i] = 1e-4 * std::sin(1.3 * static_cast<double>(i));
+      v[i] = 1e-3 * std::cos(0.7 * static_cast<double>(i));
+    }
+    u[v0 + monorail_body_dof(0, kLateral)] += 0.047;   // car 1 on its stops, within their ramp
+    u[v0 + monorail_body_dof(1, kLateral)] -= 0.065;   // car 2 beyond it
+    ASSERT_TRUE(system.stops_engaged(u));
+    const double error = testing::tangent_error(system, 0.3, u, v, Vector::Zero(n), 1e-7);
+    EXPECT_LT(error, 1e-5) << (reduced ? "reduced" : "finite-element") << " bridge";
+  }
+}
+
+// The Coriolis and gyroscopic forces are skew in the velocities: they do no work.
+TEST(CarLimits, CoriolisForcesDoNoWork) {
+  std::vector<MonorailCarParameters> cars = {real_cars()[0]};
+  const auto spiral = std::make_shared<const Alignment>(Alignment::circular_arc(60.0, 50.0, CurveDirection::right, kCant));
+  const auto build = [&](bool coriolis) {
+    VehicleModel train = make_monorail_train(cars, 15.0);
+    train.coriolis = coriolis;
+    return CoupledSystem(viaduct(spiral), std::move(train), /*rigid_bridge=*/true);
+  };
+  const CoupledSystem with = build(true), without = build(false);
+  const Index n = with.size(), v0 = with.vehicle_begin();
+  Vector u = Vector::Zero(n), v = Vector::Zero(n), r_with(n), r_without(n);
+  for (Index i = v0; i < n; ++i) v[i] = std::cos(0.37 * static_cast<double>(i));
+  with.residual(1.0, u, v, Vector::Zero(n), r_with);
+  without.residual(1.0, u, v, Vector::Zero(n), r_without);
+  const Vector coriolis = r_with - r_without;
+  EXPECT_GT(coriolis.norm(), 1.0) << "the terms are there (N)";
+  EXPECT_LT(std::abs(v.dot(coriolis)), 1e-12 * coriolis.norm() * v.norm()) << "their power";
 }
 
 // Couplers carry a failed brake's share: car 2's running tyres push nothing along the track,

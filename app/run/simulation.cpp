@@ -118,8 +118,17 @@ Simulation::Simulation(const Scenario& scenario) : scenario_(scenario) {
     irregularity_ = std::make_shared<const TrackIrregularity>(
         (irregularity_ ? *irregularity_ : TrackIrregularity{}).with_joints(spec));
   }
-  system_ = std::make_unique<CoupledSystem>(bridge_, std::move(vehicle), scenario.rigid_bridge, irregularity_,
-                                            reduced_);
+  const bool has_carcass = std::any_of(vehicle.rolling_tyres.begin(), vehicle.rolling_tyres.end(),
+                                       [](const RollingTyre& tyre) { return tyre.carcass_stiffness != 0.0; });
+  VehicleModel rolling_only = has_carcass ? vehicle : VehicleModel{};
+  auto system = std::make_unique<CoupledSystem>(bridge_, std::move(vehicle), scenario.rigid_bridge, irregularity_,
+                                                reduced_);
+  if (has_carcass) {
+    for (RollingTyre& tyre : rolling_only.rolling_tyres) tyre.carcass_stiffness = 0.0;
+    system->set_standing_references(standing_references(
+        CoupledSystem(bridge_, std::move(rolling_only), scenario.rigid_bridge, irregularity_, reduced_), end));
+  }
+  system_ = std::move(system);
   // Mode acceleration where the bridge is reduced and loaded (on a rigid track it carries nothing).
   const bool accelerate = reduced_ && !scenario.rigid_bridge &&
                           scenario.output.recovery == ForceRecoveryMethod::mode_acceleration;
@@ -373,6 +382,37 @@ class StaticSolver {
 };
 
 }  // namespace
+
+std::vector<CoupledSystem::StandingReference> Simulation::standing_references(CoupledSystem rolling, double end) {
+  // The intervals below the fade speed, from the law's speed sampled every millisecond (a
+  // stop lasts longer); in each, the patches stick where the train's static state without
+  // carcass springs puts them at its slowest: the carcass then carries what moves the train
+  // from there, not the loads it stood under as it stopped.
+  const MotionLaw& motion = rolling.vehicle().motion;
+  std::vector<CoupledSystem::StandingReference> references;
+  if (!std::isfinite(end)) return references;
+  constexpr double sampling = 1e-3;  // s
+  const auto samples = static_cast<long>(std::ceil(end / sampling));
+  std::optional<double> begin;
+  double slowest = 0.0;
+  const auto close = [&](double t_end) {
+    const Vector u = StaticSolver(rolling).solve(slowest);
+    references.push_back({*begin, t_end, rolling.carcass_compressions(slowest, u)});
+    begin.reset();
+  };
+  for (long k = 0; k <= samples; ++k) {
+    const double t = std::min(end, static_cast<double>(k) * sampling);
+    const bool standing = motion.speed(t) < CoupledSystem::kSlipFadeSpeed;
+    if (standing && !begin) {
+      begin = k == 0 ? -INFINITY : t - sampling;  // from the sample before: the crossing lies between
+      slowest = t;
+    }
+    if (standing && motion.speed(t) < motion.speed(slowest)) slowest = t;
+    if (!standing && begin) close(t);
+  }
+  if (begin) close(INFINITY);
+  return references;
+}
 
 Vector Simulation::initial_state() const {
   CoupledSystem system = *system_;  // the static solve sets the tyres' contact modes
