@@ -573,7 +573,7 @@ void CoupledSystem::add_interaction_terms(double t, const Vector& u, const Vecto
     if (!slip_law(j).grips) continue;  // at rest, or lifted off: no load, no grip
     const double alpha = slip_angle(j, now, u, v);
     for_each_slip_reaction(j, now.rolling[j], [&](Index i, double R) { r[i] += R * alpha; });
-    if (const double k = carcass_stiffness(j, now); k != 0.0) {
+    if (const double k = now.standing_weight > 0.0 ? carcass_stiffness(j, now) : 0.0; k != 0.0) {
       // The standing patch's spring: the tyre pushed with F = k·g_c along +y, the beam with −F.
       const double F = k * carcass_compression(j, now, u);
       now.rolling[j].patch.scatter(F, r);
@@ -880,9 +880,12 @@ void CoupledSystem::interaction_forces(double t, const Vector& u, const Vector& 
   for (std::size_t k = 0; k < contacts; ++k) F[static_cast<Index>(k)] = radial_force(k, now, u, v).total;
   for (std::size_t j = 0; j < tyres; ++j) {
     const SlipLaw law = slip_law(j);
-    F[static_cast<Index>(contacts + j)] =
-        law.grips ? law.cornering * slip_angle(j, now, u, v) - carcass_stiffness(j, now) * carcass_compression(j, now, u)
-                  : 0.0;
+    if (!law.grips) {
+      F[static_cast<Index>(contacts + j)] = 0.0;
+      continue;
+    }
+    const double carcass = now.standing_weight > 0.0 ? carcass_stiffness(j, now) * carcass_compression(j, now, u) : 0.0;
+    F[static_cast<Index>(contacts + j)] = law.cornering * slip_angle(j, now, u, v) - carcass;
   }
   if (!changes_speed_) return;
   for (std::size_t m = 0; m < longitudinal_contacts_.size(); ++m)

@@ -19,7 +19,7 @@ namespace {
 
 constexpr double kCant = 0.12, kRadius = 150.0;
 
-std::shared_ptr<const Bridge> viaduct(std::shared_ptr<const Alignment> alignment) {
+std::shared_ptr<const Bridge> limits_viaduct(std::shared_ptr<const Alignment> alignment) {
   BridgeSpec spec;
   spec.spans = {20.0, 20.0, 20.0};
   spec.elements_per_span = 6;
@@ -29,7 +29,7 @@ std::shared_ptr<const Bridge> viaduct(std::shared_ptr<const Alignment> alignment
   return std::make_shared<const Bridge>(spec);
 }
 
-std::shared_ptr<const Alignment> canted_arc(double radius = kRadius) {
+std::shared_ptr<const Alignment> limits_arc(double radius = kRadius) {
   return std::make_shared<const Alignment>(Alignment::circular_arc(60.0, radius, CurveDirection::right, kCant));
 }
 
@@ -61,7 +61,7 @@ Vector static_equilibrium(const CoupledSystem& system, double t) {
   return u;
 }
 
-double travel(const std::vector<std::pair<Index, double>>& weights, const CoupledSystem& system, const Vector& u) {
+double travel_of(const std::vector<std::pair<Index, double>>& weights, const CoupledSystem& system, const Vector& u) {
   double q = 0.0;
   for (auto [i, w] : weights) q += w * u[system.vehicle_begin() + i];
   return q;
@@ -81,7 +81,7 @@ TEST(CarLimits, StandingTrainOnTheCantIsTheClosedForm) {
   const std::vector<MonorailCarParameters> cars = real_cars();
   VehicleModel train = make_monorail_train(cars, 0.0);
   for (ContactPoint& contact : train.contacts) contact.offset -= 62.0;  // every car on the arc
-  const CoupledSystem system(viaduct(canted_arc()), std::move(train), /*rigid_bridge=*/true);
+  const CoupledSystem system(limits_viaduct(limits_arc()), std::move(train), /*rigid_bridge=*/true);
   const Vector u = static_equilibrium(system, 0.0);
   const Vector zero = Vector::Zero(system.size());
   Vector F;
@@ -120,8 +120,8 @@ TEST(CarLimits, StandingTrainOnTheCantIsTheClosedForm) {
       const SecondaryTravel secondary = monorail_secondary_travel(p, car, bogie);
       const Index v0 = system.vehicle_begin();
       const double bogie_roll = u[v0 + monorail_bogie_dof(car, bogie, kRoll)];
-      EXPECT_NEAR(travel(secondary.lateral, system, u), delta, 1e-9 * std::abs(delta)) << car << bogie;
-      EXPECT_NEAR(travel(secondary.roll, system, u), rho, 1e-9 * std::abs(rho)) << car << bogie;
+      EXPECT_NEAR(travel_of(secondary.lateral, system, u), delta, 1e-9 * std::abs(delta)) << car << bogie;
+      EXPECT_NEAR(travel_of(secondary.roll, system, u), rho, 1e-9 * std::abs(rho)) << car << bogie;
       EXPECT_NEAR(bogie_roll, phi, 1e-9 * std::abs(phi)) << car << bogie;
       EXPECT_NEAR(u[v0 + monorail_bogie_dof(car, bogie, kLateral)], y, 1e-9 * std::abs(y)) << car << bogie;
       EXPECT_LT(std::abs(delta), p.lateral_stop_clearance) << "the body stands clear of its stops";
@@ -175,15 +175,18 @@ TEST(CarLimits, StopForceIsContinuouslyDifferentiable) {
 CoupledSystem rigid_train(const std::vector<MonorailCarParameters>& cars, double speed, double radius,
                           const TrainCoupling& coupling = {}) {
   VehicleModel train = make_monorail_train(cars, speed, 0.75, coupling);
-  return CoupledSystem(viaduct(canted_arc(radius)), std::move(train), /*rigid_bridge=*/true);
+  return CoupledSystem(limits_viaduct(limits_arc(radius)), std::move(train), /*rigid_bridge=*/true);
 }
 
-// Steady curving at cant deficiency and excess, quasi-static: with the unbalanced lateral
+// Steady curving at cant excess and deficiency, quasi-static: with the unbalanced lateral
 // acceleration a_u = v²κ cos θ₀ − g sin θ₀ on every mass, the air springs' travel is
 // M a_u/(4 k_l) while the stops are free, and once it passes the clearance the stop takes
 // the rest: 2 k_l δ + F_stop(δ) = M a_u/2 per bogie, solved here by bisection on the law.
 TEST(CarLimits, SteadyCurvingTravelIsTheClosedFormWithAndWithoutTheStops) {
-  for (const auto& [radius, speed_kmh] : {std::pair{150.0, 0.0}, std::pair{150.0, 65.0}, std::pair{50.0, 50.0}}) {
+  // R = 50 m at 30 km/h is the highest speed at which no tyre pulls there (the stabilising
+  // tyres start to at about 31 km/h); at 50 km/h the bodies ride on their stops.
+  for (const auto& [radius, speed_kmh] :
+       {std::pair{150.0, 0.0}, std::pair{150.0, 65.0}, std::pair{50.0, 30.0}, std::pair{50.0, 50.0}}) {
     const std::vector<MonorailCarParameters> cars = {real_cars()[0]};
     const double speed = speed_kmh / 3.6;
     const CoupledSystem system = rigid_train(cars, speed, radius);
@@ -207,9 +210,9 @@ TEST(CarLimits, SteadyCurvingTravelIsTheClosedFormWithAndWithoutTheStops) {
     const double rho = (p.air_spring_height - p.body_cg_height) * p.body_mass() * a_u / K_rho;
     for (int bogie = 0; bogie < 2; ++bogie) {
       const SecondaryTravel secondary = monorail_secondary_travel(p, 0, bogie);
-      EXPECT_NEAR(travel(secondary.lateral, system, u), expected, 1e-9 * std::abs(expected))
+      EXPECT_NEAR(travel_of(secondary.lateral, system, u), expected, 1e-9 * std::abs(expected))
           << "R = " << radius << " m, " << speed_kmh << " km/h";
-      EXPECT_NEAR(travel(secondary.roll, system, u), rho, 1e-9 * std::abs(rho)) << "R = " << radius << " m, " << speed_kmh << " km/h";
+      EXPECT_NEAR(travel_of(secondary.roll, system, u), rho, 1e-9 * std::abs(rho)) << "R = " << radius << " m, " << speed_kmh << " km/h";
     }
     std::cout << "R = " << radius << " m at " << speed_kmh << " km/h: a_u = " << a_u << " m/s², travel "
               << 1e3 * expected << " mm (clearance " << 1e3 * p.lateral_stop_clearance << " mm)\n";
@@ -225,7 +228,7 @@ TEST(CarLimits, NoForceJumpsWhereTheTyresStopRolling) {
   std::vector<MonorailCarParameters> cars = {real_cars()[0]};
   VehicleModel train = make_monorail_train(cars, 10.0);
   train.motion = MotionLaw::uniform(10.0, -1.0, 0.0, 0.0, INFINITY);  // 1 m/s at t = 9 s
-  const CoupledSystem system(viaduct(canted_arc()), std::move(train), /*rigid_bridge=*/true);
+  const CoupledSystem system(limits_viaduct(limits_arc()), std::move(train), /*rigid_bridge=*/true);
   const Index n = system.size(), v0 = system.vehicle_begin();
   Vector u = Vector::Zero(n), v = Vector::Zero(n);
   for (Index i = v0; i < n; ++i) u[i] = 1e-3 * std::sin(1.7 * static_cast<double>(i)), v[i] = 1e-2 * std::cos(0.9 * static_cast<double>(i));
@@ -252,7 +255,7 @@ TEST(CarLimits, NoForceJumpsWhereTheTyresStopRolling) {
 TEST(CarLimits, TangentIsTheResidualsDerivativeWithStopsCarcassCouplersAndCoriolis) {
   std::vector<MonorailCarParameters> cars = real_cars();
   cars.resize(2);
-  const auto bridge = viaduct(canted_arc());
+  const auto bridge = limits_viaduct(limits_arc());
   for (bool reduced : {false, true}) {
     VehicleModel train = make_monorail_train(cars, 0.5, 0.75, TrainCoupling{CouplerParameters{}, {}});
     for (ContactPoint& contact : train.contacts) contact.offset -= 35.0;  // on the bridge
@@ -280,7 +283,7 @@ TEST(CarLimits, CoriolisForcesDoNoWork) {
   const auto build = [&](bool coriolis) {
     VehicleModel train = make_monorail_train(cars, 15.0);
     train.coriolis = coriolis;
-    return CoupledSystem(viaduct(spiral), std::move(train), /*rigid_bridge=*/true);
+    return CoupledSystem(limits_viaduct(spiral), std::move(train), /*rigid_bridge=*/true);
   };
   const CoupledSystem with = build(true), without = build(false);
   const Index n = with.size(), v0 = with.vehicle_begin();
@@ -302,7 +305,7 @@ TEST(CarLimits, CouplersShareAFailedBrakeSoThatTheTrainBalances) {
   VehicleModel train = make_monorail_train(cars, 10.0, 0.75, coupling);
   const double a = -1.0;
   train.motion = MotionLaw::uniform(10.0, a, 0.0, 0.0, INFINITY);
-  const CoupledSystem system(viaduct(canted_arc()), std::move(train), /*rigid_bridge=*/true);
+  const CoupledSystem system(limits_viaduct(limits_arc()), std::move(train), /*rigid_bridge=*/true);
   const Vector zero = Vector::Zero(system.size());
   Vector F;
   system.interaction_forces(0.5, zero, zero, F);
@@ -342,7 +345,7 @@ TEST(CarLimits, CoastingTrainWithCouplersAndStopsBalancesItsEnergy) {
   const TrainCoupling coupling{CouplerParameters{}, {}};
   const auto straight = std::make_shared<const Alignment>(Alignment::straight(60.0));
   const auto build = [&](double speed) {
-    return CoupledSystem(viaduct(straight), make_monorail_train(cars, speed, 0.75, coupling), /*rigid_bridge=*/true);
+    return CoupledSystem(limits_viaduct(straight), make_monorail_train(cars, speed, 0.75, coupling), /*rigid_bridge=*/true);
   };
   CoupledSystem moving = build(12.0);
   const CoupledSystem resting = build(0.0);
@@ -353,7 +356,7 @@ TEST(CarLimits, CoastingTrainWithCouplersAndStopsBalancesItsEnergy) {
   const auto& stops = moving.vehicle().stops;
   const auto stop_energy = [&](const Vector& u) {
     double U = 0.0;
-    for (const TravelStop& stop : stops) U += stop.energy(travel(stop.travel, moving, u));
+    for (const TravelStop& stop : stops) U += stop.energy(travel_of(stop.travel, moving, u));
     return U;
   };
   const auto energy = [&](const Vector& u, const Vector& v) {
@@ -388,7 +391,7 @@ TEST(CarLimits, CoastingTrainWithCouplersAndStopsBalancesItsEnergy) {
                                         first = false, previous_power = power;
                                         worst = std::max(worst, std::abs(energy(u, v) + work - E0) / E0);
                                         for (const TravelStop& stop : stops)
-                                          deepest = std::max(deepest, std::abs(travel(stop.travel, moving, u)) - stop.clearance);
+                                          deepest = std::max(deepest, std::abs(travel_of(stop.travel, moving, u)) - stop.clearance);
                                       });
   EXPECT_GT(deepest, 0.002) << "the bodies reach their stops";
   EXPECT_GT(work, 0.05 * E0) << "the dampers take a good part of the energy";

@@ -130,7 +130,7 @@ TEST(Cli, JiaoxinViaductWritesObservationPointsAndPierModes) {
 TEST(Cli, LowestTyreForceIsARadialOne) {
   const fs::path out = output_dir("braking-tyres");
   const CliOutcome o = monovbi("run " + std::string(MONOVBI_SOURCE_DIR) + "/scenarios/jiaoxin-braking.toml"
-                            " --set vehicle.cars=1 --set vehicle.motion.start_station=-12.0 --set output.duration=0.05"
+                            " --set vehicle.cars=2 --set vehicle.motion.start_station=-12.0 --set output.duration=0.05"
                             " --set irregularity.vertical=none --set irregularity.lateral=none --out " + out.string());
   ASSERT_EQ(o.exit_code, 0) << o.err;
   const auto extremes = monovbi::testing::tyre_extremes(out / "tyres.csv");

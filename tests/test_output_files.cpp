@@ -91,7 +91,7 @@ TEST(ColumnUnits, EveryColumnOfTheMainScenarioHasOne) {
 
 // A braking train adds the motion's columns, the bodies' pitch and the longitudinal forces.
 TEST(ColumnUnits, ABrakingTrainsColumnsHaveThem) {
-  const SummarisedRun run("jiaoxin-braking.toml", {"vehicle.cars=1", "vehicle.motion.start_station=-12.0", "output.duration=0.01",
+  const SummarisedRun run("jiaoxin-braking.toml", {"vehicle.cars=2", "vehicle.motion.start_station=-12.0", "output.duration=0.01",
                                                   "output.bridge_forces=true"});
   const auto& units = run.summary.at("column_units");
   expect_every_column_has_a_unit(run.result.history, units.at("history.csv"), "history.csv");

@@ -200,7 +200,7 @@ TEST(RangeWarnings, SpeedOutsideTheStudiedRangeWarns) {
 TEST(RangeWarnings, BrakingFromAStudiedSpeedIsWithinTheStudies) {
   const Simulation simulation(
       load_scenario(testing::scenario_path("jiaoxin-braking.toml"),
-                    {parse_override("vehicle.cars=1"), parse_override("vehicle.motion.start_station=-12.0"),
+                    {parse_override("vehicle.cars=2"), parse_override("vehicle.motion.start_station=-12.0"),
                      parse_override("output.duration=0.05"), parse_override("output.rate=100.0"),
                      parse_override("output.bridge_forces=false")}));
   const RunResult result = simulation.run();

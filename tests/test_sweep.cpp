@@ -346,7 +346,7 @@ TEST(SweepCommand, TyreColumnsAreTheCaseTyresExtremesPerKindOfForce) {
   const fs::path dir = sweep_scratch("tyres");
   support::write_text(dir / "sweep.toml", support::toml_text::sweep_of(support::scenario_path("jiaoxin-braking.toml")) +
                                               R"([set]
-vehicle.cars = 1
+vehicle.cars = 2
 vehicle.motion.start_station = -12.0
 output.duration = 0.05
 irregularity.vertical = "none"

@@ -52,7 +52,7 @@ with tempfile.TemporaryDirectory() as tmp:
     # A braking car on the R = 150 m curve: its braking and cornering forces (signed) go below
     # its lowest radial force, which is what the quick look marks.
     out = tmp / "braking"
-    done = cli("run", "scenarios/jiaoxin-braking.toml", "--set", "vehicle.cars=1", "--set",
+    done = cli("run", "scenarios/jiaoxin-braking.toml", "--set", "vehicle.cars=2", "--set",
                "vehicle.motion.start_station=-12.0", "--set", "output.duration=0.05", "--set",
                "irregularity.vertical=none", "--set", "irregularity.lateral=none", "--out", out)
     with open(out / "tyres.csv") as f:
