@@ -80,35 +80,39 @@ const std::vector<std::pair<std::string, CouplerField>>& coupler_table() {
   return table;
 }
 
-}  // namespace
-
-double* monorail_parameter(MonorailCarParameters& car, std::string_view name) {
-  for (const auto& [field, member] : parameter_table())
-    if (field == name) return &(car.*member);
+/// The field of `object` named `name` in `table`, or nullptr.
+template <class Struct>
+double* field_named(Struct& object, const std::vector<std::pair<std::string, double Struct::*>>& table,
+                    std::string_view name) {
+  for (const auto& [field, member] : table)
+    if (field == name) return &(object.*member);
   return nullptr;
 }
 
+template <class Struct>
+std::vector<std::string> names_in(const std::vector<std::pair<std::string, double Struct::*>>& table) {
+  std::vector<std::string> all;
+  for (const auto& entry : table) all.push_back(entry.first);
+  return all;
+}
+
+}  // namespace
+
+double* monorail_parameter(MonorailCarParameters& car, std::string_view name) {
+  return field_named(car, parameter_table(), name);
+}
+
 const std::vector<std::string>& monorail_parameter_names() {
-  static const std::vector<std::string> names = [] {
-    std::vector<std::string> all;
-    for (const auto& entry : parameter_table()) all.push_back(entry.first);
-    return all;
-  }();
+  static const std::vector<std::string> names = names_in(parameter_table());
   return names;
 }
 
 double* coupler_parameter(CouplerParameters& couplers, std::string_view name) {
-  for (const auto& [field, member] : coupler_table())
-    if (field == name) return &(couplers.*member);
-  return nullptr;
+  return field_named(couplers, coupler_table(), name);
 }
 
 const std::vector<std::string>& coupler_parameter_names() {
-  static const std::vector<std::string> names = [] {
-    std::vector<std::string> all;
-    for (const auto& entry : coupler_table()) all.push_back(entry.first);
-    return all;
-  }();
+  static const std::vector<std::string> names = names_in(coupler_table());
   return names;
 }
 
