@@ -18,6 +18,6 @@ monovbi_layer(monovbi_solvers solvers solvers)
 target_link_libraries(monovbi_solvers
   PUBLIC monovbi_core Eigen3::Eigen
   PRIVATE fmt::fmt SUNDIALS::KLU
-          SUNDIALS::ida SUNDIALS::arkode SUNDIALS::nvecserial
+          SUNDIALS::idas SUNDIALS::arkode SUNDIALS::nvecserial
           SUNDIALS::sunmatrixsparse SUNDIALS::sunlinsolklu)
 target_compile_options(monovbi_solvers PRIVATE ${MONOVBI_WARNINGS})

@@ -7,9 +7,12 @@
 // Newton matrix ∂F/∂y + cj ∂F/∂y' = [[cj I, −I], [∂r/∂u, ∂r/∂v + cj M]], solved through its
 // Schur complement cj²M + cj ∂r/∂v + ∂r/∂u on n unknowns (second_order_newton.hpp) or, with
 // linear_solver = "full", factored whole by KLU.
+//
+// Linked from IDAS, which is IDA with forward sensitivities added (the same solver, the same
+// calls): IDA and IDAS define the same symbols, so one binary holds only one of them.
 
-#include <ida/ida.h>
-#include <ida/ida_ls.h>
+#include <idas/idas.h>
+#include <idas/idas_ls.h>
 
 #include "solvers/integrator_factories.hpp"
 #include "solvers/sundials_support.hpp"

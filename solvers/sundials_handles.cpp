@@ -5,8 +5,8 @@
 
 #include <arkode/arkode_arkstep.h>
 #include <fmt/format.h>
-#include <ida/ida.h>
-#include <ida/ida_ls.h>
+#include <idas/idas.h>
+#include <idas/idas_ls.h>
 #include <nvector/nvector_serial.h>
 #include <sunmatrix/sunmatrix_sparse.h>
 
