@@ -1285,7 +1285,11 @@ Scenario load_scenario(toml::table root, const std::filesystem::path& file, cons
     read_solver(keys, scenario.solver);
     scenario.error_estimate_runs = read_error_estimate(keys);
   });
-  stage("output", [&] { read_output(keys, scenario.output, scenario.bridge); });
+  stage("output", [&] {
+    read_output(keys, scenario.output, scenario.bridge);
+    if (scenario.output.suspension.value_or(false) && scenario.vehicle.type != VehicleType::monorail)
+      keys.fail("output.suspension", "the suspension's columns need a monorail train (vehicle.type = \"monorail\")");
+  });
   stage("irregularity", [&] {
     read_irregularity(keys, scenario.irregularity, file);
     read_joints(keys, scenario.irregularity, scenario.bridge);
