@@ -39,6 +39,13 @@ SparseMatrix diagonal_matrix(const Vector& d) {
 /// normal that a rolling tyre's aligning torque works on.
 constexpr SectionPoint kAxisLateral{0.0, 0.0, 1.0, 0.0};
 
+/// sum + Σ weight·x[first + index]: a travel (or its rate) over the vehicle's unknowns.
+double weighted_sum(const std::vector<std::pair<Index, double>>& weights, const Vector& x, Index first,
+                    double sum = 0.0) {
+  for (auto [i, w] : weights) sum += w * x[first + i];
+  return sum;
+}
+
 /// A curving body's unknowns from its first: [y, z, roll, pitch, yaw].
 namespace curving_dof {
 constexpr Index y = 0, z = 1, roll = 2, pitch = 3, yaw = 4;
@@ -244,9 +251,9 @@ const CoupledSystem::Kinematics& CoupledSystem::kinematics(double t) const {
     const TrackGeometry g = track_geometry(station(vehicle_.rolling_tyres[j].contact, t) - a);
     now.patch_offsets[j] = -g.curvature * a * a / 2 - g.cant_rate * a * rolling_patches_[j].offset_z;
   }
+  now.stuck_at = nullptr;
   for (const StandingReference& reference : standing_references_)
-    if (!now.patch_offsets.empty() && t >= reference.t_begin && t <= reference.t_end)
-      for (std::size_t j = 0; j < tyres; ++j) now.patch_offsets[j] -= reference.patch[j];
+    if (!now.patch_offsets.empty() && t >= reference.t_begin && t <= reference.t_end) now.stuck_at = &reference.patch;
   now.bodies.clear();
   for (const CurvingBody& body : vehicle_.curving_bodies)
     now.bodies.push_back(track_geometry(vehicle_.motion.station(t) - body.offset));
@@ -301,7 +308,8 @@ double CoupledSystem::carcass_stiffness(std::size_t j, const Kinematics& now) co
 
 double CoupledSystem::carcass_compression(std::size_t j, const Kinematics& now, const Vector& u) const {
   if (now.patch_offsets.empty()) return 0.0;  // rolling at or above the fade speed: no carcass spring
-  double g = now.rolling[j].patch.apply(u) + now.patch_offsets[j];
+  const double offset = now.stuck_at ? now.patch_offsets[j] - (*now.stuck_at)[j] : now.patch_offsets[j];
+  double g = now.rolling[j].patch.apply(u) + offset;
   const Index v0 = vehicle_begin();
   for (auto [i, w] : vehicle_.rolling_tyres[j].lateral_weights) g -= w * u[v0 + i];
   return g;
@@ -310,9 +318,7 @@ double CoupledSystem::carcass_compression(std::size_t j, const Kinematics& now, 
 void CoupledSystem::add_stop_forces(const Vector& u, Vector& r) const {
   const Index v0 = vehicle_begin();
   for (const TravelStop& stop : vehicle_.stops) {
-    double q = 0.0;
-    for (auto [i, w] : stop.travel) q += w * u[v0 + i];
-    const double F = stop.force(q).first;
+    const double F = stop.force(weighted_sum(stop.travel, u, v0)).first;
     if (F == 0.0) continue;  // free: nothing added, not even a zero
     for (auto [i, w] : stop.travel) r[v0 + i] += F * w;  // r = … − f, f = −F·∂q/∂u
   }
@@ -330,21 +336,18 @@ std::vector<double> CoupledSystem::carcass_compressions(double t, const Vector& 
   const Kinematics& now = kinematics(t);
   std::vector<double> g(vehicle_.rolling_tyres.size(), 0.0);
   if (now.patch_offsets.empty()) return g;
-  for (std::size_t j = 0; j < g.size(); ++j) g[j] = carcass_compression(j, now, u);
-  for (const StandingReference& reference : standing_references_)  // undo the reference
-    if (t >= reference.t_begin && t <= reference.t_end)
-      for (std::size_t j = 0; j < g.size(); ++j) g[j] += reference.patch[j];
+  for (std::size_t j = 0; j < g.size(); ++j) {
+    g[j] = carcass_compression(j, now, u);
+    if (now.stuck_at) g[j] += (*now.stuck_at)[j];  // where the patch is, not how far it moved since it stuck
+  }
   return g;
 }
 
 bool CoupledSystem::stops_engaged(const Vector& u) const {
   const Index v0 = vehicle_begin();
-  for (const TravelStop& stop : vehicle_.stops) {
-    double q = 0.0;
-    for (auto [i, w] : stop.travel) q += w * u[v0 + i];
-    if (std::abs(q) > stop.clearance) return true;
-  }
-  return false;
+  return std::any_of(vehicle_.stops.begin(), vehicle_.stops.end(), [&](const TravelStop& stop) {
+    return std::abs(weighted_sum(stop.travel, u, v0)) > stop.clearance;
+  });
 }
 
 template <class Visit>
@@ -378,9 +381,7 @@ void CoupledSystem::add_frame_rate_forces(const Kinematics& now, const Vector& v
 void CoupledSystem::add_suspension_terms(const Kinematics& now, const Vector& u, std::vector<CouplingTerm>& terms) const {
   const Index v0 = vehicle_begin();
   for (const TravelStop& stop : vehicle_.stops) {
-    double q = 0.0;
-    for (auto [i, w] : stop.travel) q += w * u[v0 + i];
-    const double dF = stop.force(q).second;
+    const double dF = stop.force(weighted_sum(stop.travel, u, v0)).second;
     if (dF == 0.0) continue;  // its entries are the air springs': the pattern stays
     for (auto [i, wi] : stop.travel)
       for (auto [j, wj] : stop.travel) terms.push_back({v0 + i, v0 + j, dF * wi * wj, 0.0});
@@ -482,10 +483,8 @@ void CoupledSystem::add_curve_loads(double t, Vector& f, Index first, double sca
     const double spring = coupler.lateral_stiffness * g.offset + coupler.lateral_damping * g.rate;
     const double tension = coupler.tension_per_acceleration * now.acceleration;
     if (spring == 0.0 && tension == 0.0) continue;
-    for (auto [i, w] : coupler.lateral) {
-      const bool front = i < coupler.front_body + 5 && i >= coupler.front_body;
-      f[first + i] += scale * (-spring * w + tension * (front ? g.front_turn : g.rear_turn) * w);
-    }
+    for (auto [i, w] : coupler.lateral_front) f[first + i] += scale * (-spring * w + tension * g.front_turn * w);
+    for (auto [i, w] : coupler.lateral_rear) f[first + i] += scale * (-spring * w + tension * g.rear_turn * w);
   }
 }
 
@@ -674,8 +673,9 @@ void CoupledSystem::generate_reduced_coupling_terms(const Kinematics& now) const
   // ∂r/∂v gets R ⊗ ∂α/∂v and ∂r/∂u gets R ⊗ (−e_heading). The coordinates' parts are dense.
   const Index m = bridge_unknowns_, v0 = vehicle_begin();
   const auto coupled = static_cast<Index>(coupled_vehicle_unknowns_.size());
-  // A row per contact and per rolling tyre, and one per standing tyre's carcass spring.
-  const auto interactions = static_cast<Index>(vehicle_.contacts.size() + 2 * vehicle_.rolling_tyres.size());
+  // A row per contact and per rolling tyre, and one per carcass spring while the train stands.
+  const std::size_t per_tyre = now.standing_weight > 0.0 ? 2 : 1;
+  const auto interactions = static_cast<Index>(vehicle_.contacts.size() + per_tyre * vehicle_.rolling_tyres.size());
   DenseCoupling& d = dense_;
   d.left.setZero(interactions, m);
   d.right_u.setZero(interactions, m);
@@ -915,22 +915,19 @@ namespace monovbi {
 void CoupledSystem::suspension_forces(double t, const Vector& u, const Vector& v, std::vector<double>& F) const {
   F.clear();
   const Index v0 = vehicle_begin();
-  const auto travel = [&](const std::vector<std::pair<Index, double>>& weights, const Vector& x) {
-    double q = 0.0;
-    for (auto [i, w] : weights) q += w * x[v0 + i];
-    return q;
-  };
-  for (const TravelStop& stop : vehicle_.stops) F.push_back(-stop.force(travel(stop.travel, u)).first);
+  for (const TravelStop& stop : vehicle_.stops) F.push_back(-stop.force(weighted_sum(stop.travel, u, v0)).first);
   if (vehicle_.couplers.empty()) return;
   const Kinematics& now = kinematics(t);
   for (std::size_t c = 0; c < vehicle_.couplers.size(); ++c) {
     const Coupler& coupler = vehicle_.couplers[c];
     const Kinematics::CouplerGeometry& g = now.couplers[c];
+    const auto lateral = [&](const Vector& x) {
+      return weighted_sum(coupler.lateral_rear, x, v0, weighted_sum(coupler.lateral_front, x, v0));
+    };
     F.push_back(coupler.tension_per_acceleration * now.acceleration +
-                coupler.longitudinal_stiffness * travel(coupler.longitudinal, u) +
-                coupler.longitudinal_damping * travel(coupler.longitudinal, v));
-    F.push_back(coupler.lateral_stiffness * (travel(coupler.lateral, u) + g.offset) +
-                coupler.lateral_damping * (travel(coupler.lateral, v) + g.rate));
+                coupler.longitudinal_stiffness * weighted_sum(coupler.longitudinal, u, v0) +
+                coupler.longitudinal_damping * weighted_sum(coupler.longitudinal, v, v0));
+    F.push_back(coupler.lateral_stiffness * (lateral(u) + g.offset) + coupler.lateral_damping * (lateral(v) + g.rate));
   }
 }
 

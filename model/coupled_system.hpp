@@ -161,6 +161,8 @@ class CoupledSystem final : public SecondOrderSystem {
     /// Per rolling tyre while standing_weight > 0: the running surface's lateral offset from the
     /// body's frame at its patch (m), a curve's chord offset and the cant's turn.
     std::vector<double> patch_offsets;
+    /// The standing reference in force at this time (null: none), per rolling tyre.
+    const std::vector<double>* stuck_at = nullptr;
     /// Per coupler: the relative lateral offset of the ends' frames at the joint (front minus
     /// rear, m) and its rate (m/s), and each end's frame turn κ·lever (rad, front and rear).
     struct CouplerGeometry {

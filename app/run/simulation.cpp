@@ -118,15 +118,18 @@ Simulation::Simulation(const Scenario& scenario) : scenario_(scenario) {
     irregularity_ = std::make_shared<const TrackIrregularity>(
         (irregularity_ ? *irregularity_ : TrackIrregularity{}).with_joints(spec));
   }
+  // A train that stands during the run: where its carcass springs' patches stick.
   const bool has_carcass = std::any_of(vehicle.rolling_tyres.begin(), vehicle.rolling_tyres.end(),
                                        [](const RollingTyre& tyre) { return tyre.carcass_stiffness != 0.0; });
-  VehicleModel rolling_only = has_carcass ? vehicle : VehicleModel{};
+  const std::vector<StandingInterval> standing = has_carcass ? standing_intervals(motion, end)
+                                                              : std::vector<StandingInterval>{};
+  VehicleModel rolling_only = standing.empty() ? VehicleModel{} : vehicle;
   auto system = std::make_unique<CoupledSystem>(bridge_, std::move(vehicle), scenario.rigid_bridge, irregularity_,
                                                 reduced_);
-  if (has_carcass) {
+  if (!standing.empty()) {
     for (RollingTyre& tyre : rolling_only.rolling_tyres) tyre.carcass_stiffness = 0.0;
     system->set_standing_references(standing_references(
-        CoupledSystem(bridge_, std::move(rolling_only), scenario.rigid_bridge, irregularity_, reduced_), end));
+        CoupledSystem(bridge_, std::move(rolling_only), scenario.rigid_bridge, irregularity_, reduced_), standing));
   }
   system_ = std::move(system);
   // Mode acceleration where the bridge is reduced and loaded (on a rigid track it carries nothing).
@@ -383,23 +386,14 @@ class StaticSolver {
 
 }  // namespace
 
-std::vector<CoupledSystem::StandingReference> Simulation::standing_references(CoupledSystem rolling, double end) {
-  // The intervals below the fade speed, from the law's speed sampled every millisecond (a
-  // stop lasts longer); in each, the patches stick where the train's static state without
-  // carcass springs puts them at its slowest: the carcass then carries what moves the train
-  // from there, not the loads it stood under as it stopped.
-  const MotionLaw& motion = rolling.vehicle().motion;
-  std::vector<CoupledSystem::StandingReference> references;
-  if (!std::isfinite(end)) return references;
+std::vector<Simulation::StandingInterval> Simulation::standing_intervals(const MotionLaw& motion, double end) {
+  // The law's speed sampled every millisecond: a stop lasts longer.
+  std::vector<StandingInterval> intervals;
+  if (!std::isfinite(end)) return intervals;
   constexpr double sampling = 1e-3;  // s
   const auto samples = static_cast<long>(std::ceil(end / sampling));
   std::optional<double> begin;
   double slowest = 0.0;
-  const auto close = [&](double t_end) {
-    const Vector u = StaticSolver(rolling).solve(slowest);
-    references.push_back({*begin, t_end, rolling.carcass_compressions(slowest, u)});
-    begin.reset();
-  };
   for (long k = 0; k <= samples; ++k) {
     const double t = std::min(end, static_cast<double>(k) * sampling);
     const bool standing = motion.speed(t) < CoupledSystem::kSlipFadeSpeed;
@@ -408,9 +402,24 @@ std::vector<CoupledSystem::StandingReference> Simulation::standing_references(Co
       slowest = t;
     }
     if (standing && motion.speed(t) < motion.speed(slowest)) slowest = t;
-    if (!standing && begin) close(t);
+    if (!standing && begin) {
+      intervals.push_back({*begin, t, slowest});
+      begin.reset();
+    }
   }
-  if (begin) close(INFINITY);
+  if (begin) intervals.push_back({*begin, INFINITY, slowest});
+  return intervals;
+}
+
+std::vector<CoupledSystem::StandingReference> Simulation::standing_references(
+    CoupledSystem rolling, const std::vector<StandingInterval>& intervals) {
+  // In each interval the patches stick where the train's static state without carcass springs
+  // puts them at its slowest: the carcass then carries what moves the train from there, not
+  // the loads it stood under as it stopped.
+  std::vector<CoupledSystem::StandingReference> references;
+  for (const StandingInterval& interval : intervals)
+    references.push_back({interval.begin, interval.end,
+                          rolling.carcass_compressions(interval.slowest, StaticSolver(rolling).solve(interval.slowest))});
   return references;
 }
 

@@ -124,10 +124,15 @@ class Simulation {
   void add_travel_probes();
   void add_force_sums();
   [[nodiscard]] RunResult start_result(std::string solver_name) const;
-  /// Where the patches of a train that stands during the run (below the tyres' fade speed)
-  /// stick, from the static states of `rolling`, the same train without carcass springs.
-  [[nodiscard]] static std::vector<CoupledSystem::StandingReference> standing_references(CoupledSystem rolling,
-                                                                                        double end);
+  /// An interval of the run in which the train stands (below the tyres' fade speed), s.
+  struct StandingInterval {
+    double begin, end, slowest;
+  };
+  [[nodiscard]] static std::vector<StandingInterval> standing_intervals(const MotionLaw& motion, double end);
+  /// Where the patches stick in each interval, from the static states of `rolling`, the same
+  /// train without carcass springs, at its slowest time.
+  [[nodiscard]] static std::vector<CoupledSystem::StandingReference> standing_references(
+      CoupledSystem rolling, const std::vector<StandingInterval>& intervals);
   /// The static equilibrium at t = 0 of `system`, whose contact modes it leaves set for a run.
   [[nodiscard]] static Vector initial_state(CoupledSystem& system);
   /// One history row (and tyres row) of `system` (this one's, or the crawl's) at time t.

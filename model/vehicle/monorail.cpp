@@ -376,8 +376,8 @@ VehicleModel make_monorail_train(const std::vector<MonorailCarParameters>& cars,
       const auto lateral_rear = point_weights(a_rear, 0.0, c_rear, 1, 0);
       const auto along_front = longitudinal_weights(0.0, c_front), along_rear = longitudinal_weights(0.0, c_rear);
       for (int d = 0; d < 5; ++d) {
-        if (lateral_front[d] != 0.0) coupler.lateral.push_back({front_body + d, lateral_front[d]});
-        if (lateral_rear[d] != 0.0) coupler.lateral.push_back({rear_body + d, -lateral_rear[d]});
+        if (lateral_front[d] != 0.0) coupler.lateral_front.push_back({front_body + d, lateral_front[d]});
+        if (lateral_rear[d] != 0.0) coupler.lateral_rear.push_back({rear_body + d, -lateral_rear[d]});
         if (along_front[d] != 0.0) coupler.longitudinal.push_back({front_body + d, along_front[d]});
         if (along_rear[d] != 0.0) coupler.longitudinal.push_back({rear_body + d, -along_rear[d]});
       }

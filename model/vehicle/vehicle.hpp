@@ -125,9 +125,10 @@ struct Coupler {
   double rear_lever = 0.0;   ///< m, the joint ahead of the rear body's centre of gravity (> 0)
   double front_offset = 0.0, rear_offset = 0.0;  ///< m, the bodies' offsets behind the leading contact
   double height = 0.0;       ///< m, the joint above the girder's centroid axis (the cant axis)
-  /// The ends' relative lateral travel (front minus rear, m) and their relative longitudinal
-  /// travel (front minus rear, m) as weights over the vehicle's unknowns.
-  std::vector<std::pair<Index, double>> lateral{}, longitudinal{};
+  /// The ends' relative lateral travel (front minus rear, m) as weights over the vehicle's
+  /// unknowns, the front body's and the rear body's (negated) apart, and their relative
+  /// longitudinal travel (front minus rear, m).
+  std::vector<std::pair<Index, double>> lateral_front{}, lateral_rear{}, longitudinal{};
   double lateral_stiffness = 0.0, lateral_damping = 0.0;            ///< N/m, N·s/m
   double longitudinal_stiffness = 0.0, longitudinal_damping = 0.0;  ///< N/m, N·s/m
   /// kg: the coupler's tension per unit acceleration of the train (N per m/s²): the
