@@ -149,6 +149,41 @@ TEST(CarLimits, StandingTrainOnTheCantIsTheClosedForm) {
   }
 }
 
+// The body's balance over its bogies holds on any track: on the finite-element bridge and on
+// the reduced one (the shipped default), where the girder sags and twists under the standing
+// train, the air springs' travel and the body's roll over its bogies are the same closed forms
+// as on the rigid track. Tolerance: the static solve's round-off relative to the bridge's
+// stiffness (1e-7 relative).
+TEST(CarLimits, StandingBodiesBalanceOverTheirBogiesOnEveryBridgeModel) {
+  const std::vector<MonorailCarParameters> cars = real_cars();
+  const auto bridge = limits_viaduct(limits_arc());
+  for (bool reduced : {false, true}) {
+    VehicleModel train = make_monorail_train(cars, 0.0);
+    for (ContactPoint& contact : train.contacts) contact.offset -= 62.0;  // on the bridge
+    const CoupledSystem system(bridge, std::move(train), false, nullptr,
+                               reduced ? std::make_shared<const ReducedBridge>(bridge, ReductionSpec{}) : nullptr);
+    const Vector u = static_equilibrium(system, 0.0);
+    const double s = std::sin(system.bridge().alignment().at(30.0).cant);
+    for (int car = 0; car < 4; ++car) {
+      const MonorailCarParameters& p = cars[static_cast<std::size_t>(car)];
+      const double M = p.body_mass();
+      const double delta = -M * kGravity * s / (4 * p.air_lateral_stiffness);
+      const double rho = -(p.air_spring_height - p.body_cg_height) * M * kGravity * s /
+                         (4 * p.air_vertical_stiffness * p.air_spring_half_spacing * p.air_spring_half_spacing +
+                          2 * p.anti_roll_stiffness);
+      // Per bogie the shares may differ on a flexible girder; their sums are the body's balance.
+      double travel_sum = 0.0, roll_sum = 0.0;
+      for (int bogie = 0; bogie < 2; ++bogie) {
+        const SecondaryTravel secondary = monorail_secondary_travel(p, car, bogie);
+        travel_sum += travel_of(secondary.lateral, system, u);
+        roll_sum += travel_of(secondary.roll, system, u);
+      }
+      EXPECT_NEAR(travel_sum / 2, delta, 1e-7 * std::abs(delta)) << (reduced ? "reduced" : "finite-element") << car;
+      EXPECT_NEAR(roll_sum / 2, rho, 1e-7 * std::abs(rho)) << (reduced ? "reduced" : "finite-element") << car;
+    }
+  }
+}
+
 // The stop's law: free within the clearance, C¹ at first touch and at full stiffness, its
 // energy the integral of its force.
 TEST(CarLimits, StopForceIsContinuouslyDifferentiable) {
