@@ -3,7 +3,7 @@ add_library(monovbi_app
   # Scenario files read and checked, and the model they describe built.
   scenario/data_directory.cpp scenario/input_keys.cpp scenario/scenario.cpp scenario/model_from_scenario.cpp
   # A run: the coupled model in time, its probes and forces, its range checks; modes and samples.
-  run/simulation.cpp run/bridge_forces.cpp run/range_checks.cpp run/progress_line.cpp run/studies.cpp
+  run/simulation.cpp run/sensitivities.cpp run/bridge_forces.cpp run/range_checks.cpp run/progress_line.cpp run/studies.cpp
   # The files a run writes.
   output/output.cpp output/output_file.cpp output/comfort_summary.cpp output/vtk_writer.cpp output/provenance.cpp
   # Checks against closed forms, measured records, other codes and a refined rerun.

@@ -24,6 +24,7 @@
 #include "app/run/range_checks.hpp"
 #include "app/scenario/scenario.hpp"
 #include "app/run/simulation.hpp"
+#include "app/run/sensitivities.hpp"
 #include "app/run/studies.hpp"
 #include "app/sweep/sweep.hpp"
 #include "app/sweep/sweep_processes.hpp"
@@ -52,6 +53,8 @@ struct RunArguments {
   int error_estimate = 0;  ///< runs in all (2 or 3); 0: as the scenario's solver.error_estimate
   bool crawl = false;          ///< the quasi-static reference instead of the run
   bool amplification = false;  ///< the run and the crawl: dynamic amplification factors
+  std::vector<std::string> sensitivities;  ///< keys to differentiate the run by (docs/output.md)
+  bool finite_differences = false;         ///< by central differences over reruns, not IDAS
   // Pictures (docs/output.md): a quick-look PNG beside the results, a ParaView series.
   bool plot = false;
   std::string vtk;
@@ -143,9 +146,24 @@ int run_command(const RunArguments& args) {
     progress.update(t);
     if (vtk) vtk->observe(t, u);
   };
-  const RunResult result = args.crawl ? simulation.crawl(observe) : simulation.run(observe);
+  SensitivityStudy study;
+  RunResult result;
+  if (!args.sensitivities.empty()) {
+    const SensitivityMethod method =
+        args.finite_differences ? SensitivityMethod::finite_differences : SensitivityMethod::forward;
+    if (method == SensitivityMethod::forward && !make_integrator(scenario.solver)->has_sensitivities())
+      throw ScenarioError(fmt::format("{}: --sensitivities: solver.name = \"{}\" has no forward sensitivities (use "
+                                      "--solver ida, or add --finite-differences for central differences over reruns)",
+                                      args.scenario, scenario.solver.name));
+    result = run_with_sensitivities(simulation, args.scenario, overrides_from(args.sets, args.solver),
+                                    args.sensitivities, method, args.force, study);
+    result.sensitivities = std::move(study.table);
+  } else {
+    result = args.crawl ? simulation.crawl(observe) : simulation.run(observe);
+  }
   progress.finish();
   nlohmann::ordered_json summary = make_summary(simulation, result);
+  if (!args.sensitivities.empty()) summary["sensitivities"] = std::move(study.summary);
   if (args.amplification) summary["dynamic_amplification"] = amplification_summary(simulation, result, simulation.crawl());
   if (const int runs = args.error_estimate ? args.error_estimate : scenario.error_estimate_runs; runs > 0)
     summary["error_estimate"] = estimate_errors(simulation, summary, runs, args.quiet ? nullptr : &std::cerr);
@@ -298,6 +316,15 @@ int main(int argc, char** argv) {
                 "amplification (turns output.bridge_forces on)")
       ->excludes(crawl);
   crawl->excludes("--error-estimate");
+  CLI::Option* sensitivities =
+      run->add_option("--sensitivities", run_args.sensitivities,
+                      "Also write DIR/sensitivities.csv and the peaks' sensitivities to these keys, comma-separated "
+                      "(forward sensitivities: --solver ida; docs/output.md)")
+          ->delimiter(',')
+          ->excludes(crawl);
+  run->add_flag("--finite-differences", run_args.finite_differences,
+                "--sensitivities by central differences over reruns at p(1 ± 1e-3) and p(1 ± 2e-3), for any integrator")
+      ->needs(sensitivities);
   run->add_flag("--plot", run_args.plot, "Also write DIR/quicklook.png: accelerations and the lowest tyre force");
   CLI::Option* vtk_option =
       run->add_option("--vtk", run_args.vtk, "Write a ParaView time series into this folder: VTK_DIR/series.pvd");

@@ -83,6 +83,12 @@ double fixed_step_in_interval(double interval, double max_dt) {
   return interval / static_cast<double>(newmark::steps_in_interval(interval, max_dt));
 }
 
+SolverCounters Integrator::integrate_with_sensitivities(SecondOrderSystem&, std::vector<ParameterNeighbour>&,
+                                                        const Vector&, const Vector&, const std::vector<double>&,
+                                                        const SensitivityObserver&) {
+  throw std::logic_error("this integrator has no forward sensitivities");
+}
+
 std::unique_ptr<Integrator> make_integrator(const IntegratorOptions& options) {
   return entry_of(options.name).make(options);
 }

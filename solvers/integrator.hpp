@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "core/parameter_neighbour.hpp"
 #include "core/second_order_system.hpp"
 
 namespace monovbi {
@@ -31,6 +32,12 @@ struct IntegratorOptions {
   /// ida, arkode at a breakpoint of the forcing: "restart" (discard the history, start again
   /// at order 1) or "continue" (stop there, keep the history; the error test takes the jump).
   std::string at_breakpoints = "continue";
+  /// ida with forward sensitivities: IDAS' "staggered" corrector (the sensitivities solved
+  /// after the state converges, with its Newton matrix) or "simultaneous" (state and
+  /// sensitivities in one Newton iteration).
+  std::string sensitivity_corrector = "staggered";
+  /// ida with forward sensitivities: whether they take part in the error test (IDASetSensErrCon).
+  bool sensitivity_error_control = true;
 };
 
 /// The absolute tolerances a scenario gets when it gives only rtol: atol = max(kAtolPerRtol·rtol,
@@ -55,6 +62,7 @@ struct SolverCounters {
   long nonlinear_iterations = 0;   ///< Newton iterations, or coupling iterations (staggered)
   long failures = 0;               ///< error-test and convergence failures
   long mode_switches = 0;          ///< mode changes found (a unilateral tyre lifting off or landing)
+  long sensitivity_residuals = 0;  ///< neighbours' residual evaluations for the sensitivities (ida)
   double wall_s = 0.0;             ///< solve-phase wall time
 };
 
@@ -62,6 +70,12 @@ struct SolverCounters {
 /// equations of motion at (t, u, v).
 using Observer =
     std::function<void(double t, const Vector& u, const Vector& v, const Vector& a)>;
+
+/// Receives, beside the state as an Observer does, the sensitivities ∂u/∂ε and ∂v/∂ε at the
+/// output time, one per ParameterNeighbour in its order.
+using SensitivityObserver =
+    std::function<void(double t, const Vector& u, const Vector& v, const Vector& a,
+                       const std::vector<Vector>& du, const std::vector<Vector>& dv)>;
 
 /// A failure inside an integrator: when, where and why.
 class SolverError : public std::runtime_error {
@@ -84,6 +98,17 @@ class Integrator {
   virtual SolverCounters integrate(SecondOrderSystem& system, const Vector& u0,
                                    const Vector& v0, const std::vector<double>& output_times,
                                    const Observer& observe) = 0;
+  /// Whether integrate_with_sensitivities() is more than a refusal.
+  [[nodiscard]] virtual bool has_sensitivities() const { return false; }
+  /// integrate() and the forward sensitivities to each neighbour's parameter, integrated
+  /// with the state under the same error control (core/parameter_neighbour.hpp). Modes
+  /// switched on the system are switched on every neighbour too. Throws std::logic_error for
+  /// an integrator without sensitivities.
+  virtual SolverCounters integrate_with_sensitivities(SecondOrderSystem& system,
+                                                      std::vector<ParameterNeighbour>& neighbours,
+                                                      const Vector& u0, const Vector& v0,
+                                                      const std::vector<double>& output_times,
+                                                      const SensitivityObserver& observe);
 };
 
 /// The integrator called options.name; throws std::invalid_argument for an unknown name.

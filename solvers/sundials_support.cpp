@@ -187,6 +187,7 @@ class SundialsRun final : public Stepper {
     SolverCounters counters = stepper_->counters();
     counters.residual_evaluations = state_.residual_evaluations;
     counters.jacobian_evaluations = state_.jacobian_evaluations;
+    counters.sensitivity_residuals = state_.sensitivity_residuals;
     state_.add_linear_counters(counters);
     return counters;
   }

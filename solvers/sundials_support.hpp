@@ -85,6 +85,9 @@ struct CallbackState {
   std::unique_ptr<SecondOrderNewton> second_order;     // NewtonForm::second_order, else null
   long residual_evaluations = 0;
   long jacobian_evaluations = 0;
+  /// Forward sensitivities (IDAS): the model at each parameter's neighbouring value, or null.
+  std::vector<ParameterNeighbour>* neighbours = nullptr;
+  long sensitivity_residuals = 0;  ///< neighbours' residual evaluations
 
   /// The matrix and solver to attach, whichever form is in use.
   [[nodiscard]] SUNMatrix newton_matrix() const;

@@ -125,6 +125,7 @@ nlohmann::ordered_json make_summary(const Simulation& simulation, const RunResul
                        {"nonlinear_iterations", c.nonlinear_iterations},
                        {"failures", c.failures},
                        {"mode_switches", c.mode_switches}};
+  if (c.sensitivity_residuals > 0) summary["solver"]["sensitivity_residuals"] = c.sensitivity_residuals;
   {
     // Each column's unit, as the simulation defined it: the same names as the files' headers.
     const auto units_of = [](const History& file) {
@@ -139,6 +140,8 @@ nlohmann::ordered_json make_summary(const Simulation& simulation, const RunResul
     if (output.history == HistoryFile::csv) columns[hdf5 ? "results.h5/history" : "history.csv"] = units_of(h);
     if (!result.tyres.columns.empty() && output.tyres)
       columns[hdf5 ? "results.h5/tyres" : "tyres.csv"] = units_of(result.tyres);
+    if (!result.sensitivities.columns.empty())
+      columns[hdf5 ? "results.h5/sensitivities" : "sensitivities.csv"] = units_of(result.sensitivities);
   }
   summary["units"] = {{"uz_max", "m"}, {"uy_max", "m"}, {"az_max", "m/s^2"}, {"ay_max", "m/s^2"}, {"wall_s", "s"},
                       {"sperling_vertical", "-"}, {"sperling_lateral", "-"}, {"aw_vertical", "m/s^2"},
@@ -185,6 +188,7 @@ void write_hdf5_file(const std::filesystem::path& dir, const RunResult& result, 
   // information, whose zeroed low mantissa bits compress away.
   if (output.history == HistoryFile::csv) tables.push_back({"history", &result.history, 10});
   if (!result.tyres.columns.empty() && output.tyres) tables.push_back({"tyres", &result.tyres, 8});
+  if (!result.sensitivities.columns.empty()) tables.push_back({"sensitivities", &result.sensitivities, 10});
   if (tables.empty()) {
     remove_output_file(path);  // an earlier run's
     return;
@@ -225,6 +229,7 @@ void write_results(const std::filesystem::path& dir, const RunResult& result, co
     // An earlier run's CSV files, which this run's results would seem to include.
     remove_output_file(dir / "history.csv");
     remove_output_file(dir / "tyres.csv");
+    remove_output_file(dir / "sensitivities.csv");
     write_summary();
     return;
   }
@@ -244,6 +249,14 @@ void write_results(const std::filesystem::path& dir, const RunResult& result, co
     });
   else
     remove_output_file(dir / "tyres.csv");  // an earlier run's, which this one's results would seem to include
+  if (!result.sensitivities.columns.empty())
+    write_atomically(dir / "sensitivities.csv", [&](std::ostream& out) {
+      fmt::print(out, "{}\n", fmt::join(result.sensitivities.columns, ","));
+      for (const auto& row : result.sensitivities.rows)
+        fmt::print(out, "{:.10g}\n", fmt::join(without_negative_zeros(row), ","));
+    });
+  else
+    remove_output_file(dir / "sensitivities.csv");  // an earlier run's
   write_summary();
 }
 

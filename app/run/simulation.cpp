@@ -77,7 +77,7 @@ SectionPoint sensor_reading(const Bridge& bridge, double s, SensorDirection dire
   throw std::logic_error("unknown sensor direction");
 }
 
-Simulation::Simulation(const Scenario& scenario) : scenario_(scenario) {
+Simulation::Simulation(const Scenario& scenario, const Simulation* reference) : scenario_(scenario) {
   VehicleModel vehicle = make_vehicle(scenario.vehicle, scenario.bridge);
   if (!scenario.output.car_points.empty()) {
     const std::vector<MonorailCarParameters> cars = monorail_cars(scenario.vehicle);
@@ -102,7 +102,9 @@ Simulation::Simulation(const Scenario& scenario) : scenario_(scenario) {
   reported_spans_ = whole ? bridge_->span_count() : reached;
   if (scenario.reduction) {
     try {
-      reduced_ = std::make_shared<const ReducedBridge>(bridge_, *scenario.reduction);
+      reduced_ = reference && reference->reduced_
+                     ? std::make_shared<const ReducedBridge>(bridge_, *scenario.reduction, *reference->reduced_)
+                     : std::make_shared<const ReducedBridge>(bridge_, *scenario.reduction);
     } catch (const ReductionError& e) {
       throw ScenarioError(fmt::format("{}: bridge.modes_up_to = {:g}: {}", scenario.file.string(),
                                       scenario.reduction->modes_up_to, e.what()));
@@ -584,6 +586,54 @@ RunResult Simulation::run(const IntegratorOptions& solver, const Observer& also)
   auto integrator = make_integrator(solver);
   const Vector start = initial_state(system);
   result.counters = integrator->integrate(system, start, zero, output_times(), observe);
+  return result;
+}
+
+RunResult Simulation::run_with_sensitivities(const std::vector<const Simulation*>& neighbours, double step,
+                                             std::vector<History>& derivatives) const {
+  const auto integrator = make_integrator(scenario_.solver);
+  if (!integrator->has_sensitivities())
+    throw std::invalid_argument(fmt::format("solver.name = \"{}\" has no forward sensitivities", scenario_.solver.name));
+  CoupledSystem system = *system_;
+  RunResult result = start_result(scenario_.solver.name);
+  const Vector zero = Vector::Zero(system.size());
+  const Vector start = initial_state(system);
+  // Each neighbour's own model, its static start, and a result to read its rows into.
+  std::vector<CoupledSystem> models;
+  models.reserve(neighbours.size());
+  std::vector<ParameterNeighbour> parts;
+  std::vector<RunResult> rows;
+  for (const Simulation* neighbour : neighbours) {
+    if (neighbour->system_->size() != system.size())
+      throw ScenarioError(fmt::format("{}: the changed parameter changes the model's unknowns ({} against {})",
+                                      scenario_.file.string(), neighbour->system_->size(), system.size()));
+    models.push_back(*neighbour->system_);
+    const Vector neighbour_start = initial_state(models.back());
+    parts.push_back({&models.back(), step, (neighbour_start - start) / step, zero});
+    rows.push_back(neighbour->start_result(""));
+  }
+  derivatives.assign(neighbours.size(), History{result.history.columns, result.history.units, {}});
+  Vector moved_u, moved_v, moved_a(system.size());
+  const SensitivityObserver observe = [&](double t, const Vector& u, const Vector& v, const Vector& a,
+                                          const std::vector<Vector>& du, const std::vector<Vector>& dv) {
+    record(system, t, u, v, a, result);
+    const std::vector<double>& row = result.history.rows.back();
+    for (std::size_t i = 0; i < neighbours.size(); ++i) {
+      // The neighbour's row in the state moved along the sensitivity: the directional
+      // difference that gives the column's total derivative, its own dependence on p included.
+      moved_u = u + step * du[i];
+      moved_v = v + step * dv[i];
+      accelerations_from_equations_of_motion(models[i], t, moved_u, moved_v, moved_a);
+      neighbours[i]->record(models[i], t, moved_u, moved_v, moved_a, rows[i]);
+      std::vector<double> derivative = std::move(rows[i].history.rows.back());
+      rows[i].history.rows.clear();
+      rows[i].tyres.rows.clear();
+      derivative[0] = t;
+      for (std::size_t k = 1; k < derivative.size(); ++k) derivative[k] = (derivative[k] - row[k]) / step;
+      derivatives[i].rows.push_back(std::move(derivative));
+    }
+  };
+  result.counters = integrator->integrate_with_sensitivities(system, parts, start, zero, output_times(), observe);
   return result;
 }
 

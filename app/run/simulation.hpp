@@ -47,11 +47,19 @@ struct RunResult {
   std::vector<Peak> suspension_travel;
   SolverCounters counters;
   std::string solver_name;
+  /// run --sensitivities: t, then ∂(column)/∂p per parameter and column (sensitivities.csv;
+  /// empty: none asked for).
+  History sensitivities;
 };
 
 class Simulation {
  public:
-  explicit Simulation(const Scenario& scenario);
+  explicit Simulation(const Scenario& scenario) : Simulation(scenario, nullptr) {}
+  /// The model of `scenario`, a neighbour of `reference`'s (one parameter changed a little):
+  /// a reduced bridge keeps the reference's coordinates' signs (ReducedBridge's neighbour
+  /// constructor), so that the two models' states can be differenced. Throws ScenarioError
+  /// when the two models' unknowns differ.
+  Simulation(const Scenario& scenario, const Simulation& reference) : Simulation(scenario, &reference) {}
 
   [[nodiscard]] const CoupledSystem& system() const { return *system_; }
   /// The track irregularity the contacts read (null: smooth).
@@ -89,6 +97,12 @@ class Simulation {
   [[nodiscard]] RunResult run(const Observer& also = {}) const { return run(scenario_.solver, also); }
   /// The same model with other integrator settings (the error estimate's reruns).
   [[nodiscard]] RunResult run(const IntegratorOptions& solver, const Observer& also = {}) const;
+  /// run() with forward sensitivities (docs/theory.md, "Sensitivities"): neighbours[i] is this
+  /// scenario with one parameter p changed to p(1 + step). derivatives[i] receives, per output
+  /// time, ∂(history column)/∂ε with p = p₀(1 + ε) (its column's unit), "t" first as it is.
+  /// Throws std::invalid_argument when the scenario's integrator has no sensitivities.
+  [[nodiscard]] RunResult run_with_sensitivities(const std::vector<const Simulation*>& neighbours, double step,
+                                                 std::vector<History>& derivatives) const;
   /// The quasi-static reference at the run's output times: the train crawling (every speed
   /// term zero) through the same stations, each row the static equilibrium there, with
   /// zero velocities and accelerations. Its solver is "quasi-static"; `also` sees each
@@ -101,6 +115,8 @@ class Simulation {
   [[nodiscard]] std::vector<std::pair<Index, double>> bridge_reading(const AxisInterpolation& row) const;
 
  private:
+  /// Both constructors: reference, when set, the model whose reduced basis to align with.
+  Simulation(const Scenario& scenario, const Simulation* reference);
   /// One history column: a displacement or acceleration of the bridge axis at a station,
   /// of one unknown (a vehicle body's motion), or of nothing (a body without that motion).
   struct Probe {

@@ -656,6 +656,15 @@ void read_solver(KeyReader& keys, IntegratorOptions& solver) {
       keys.fail("solver.at_breakpoints", "must be \"restart\" or \"continue\"");
     solver.at_breakpoints = *policy;
   }
+  if (auto corrector = keys.optional_string("solver.sensitivity_corrector")) {
+    if (*corrector != "staggered" && *corrector != "simultaneous")
+      keys.fail("solver.sensitivity_corrector", "must be \"staggered\" or \"simultaneous\"");
+    solver.sensitivity_corrector = *corrector;
+  }
+  if (auto control = keys.find("solver.sensitivity_error_control")) {
+    if (!control->is_boolean()) keys.fail("solver.sensitivity_error_control", "expected true or false");
+    solver.sensitivity_error_control = control->value<bool>().value();
+  }
   if (auto n = keys.optional_integer("solver.max_steps")) {
     if (*n < 1) keys.fail("solver.max_steps", "must be a positive integer");
     solver.max_steps = *n;

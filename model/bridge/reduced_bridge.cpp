@@ -55,6 +55,34 @@ ReducedBridge::ReducedBridge(std::shared_ptr<const Bridge> bridge, const Reducti
   build_splines();
 }
 
+ReducedBridge::ReducedBridge(std::shared_ptr<const Bridge> bridge, const ReductionSpec& spec,
+                             const ReducedBridge& reference)
+    : bridge_(std::move(bridge)) {
+  build_basis(spec);
+  align_with(reference);
+  build_splines();
+}
+
+void ReducedBridge::align_with(const ReducedBridge& reference) {
+  if (reference.unknowns() != unknowns() || reference.basis_.rows() != basis_.rows())
+    throw ReductionError(fmt::format(
+        "the reduction keeps {} coordinates here and {} in the reference model: a mode crossed the cutoff "
+        "(bridge.modes_up_to) between the two",
+        unknowns(), reference.unknowns()));
+  const Vector& M = reference.bridge().mass();
+  for (Index j = 0; j < unknowns(); ++j) {
+    const Vector mine = basis_.col(j), theirs = reference.basis_.col(j);
+    const double cosine = M.cwiseProduct(mine).dot(theirs) /
+                          std::sqrt(M.cwiseProduct(mine).dot(mine) * M.cwiseProduct(theirs).dot(theirs));
+    if (!(std::abs(cosine) >= kMinNeighbourCosine))
+      throw ReductionError(fmt::format(
+          "{} is not the same motion in the two models (cosine {:.3g}): modes of nearly equal frequency mix; use "
+          "bridge.reduction = \"none\" for a sensitivity to this parameter",
+          reference.unknown_name(j), std::abs(cosine)));
+    if (cosine < 0.0) basis_.col(j) *= -1.0;  // its mass, stiffness and damping keep their values
+  }
+}
+
 void ReducedBridge::build_basis(const ReductionSpec& spec) {
   const Bridge& bridge = *bridge_;
   const Vector& M = bridge.mass();

@@ -50,6 +50,16 @@ class ReducedBridge {
   /// and correction vectors would exceed kMaxReducedCoordinates (found before the modes
   /// beyond the bound are computed).
   ReducedBridge(std::shared_ptr<const Bridge> bridge, const ReductionSpec& spec);
+  /// The reduction of `bridge`, a neighbour of `reference`'s bridge (one parameter changed a
+  /// little, the same unknowns), with each basis vector's sign chosen to agree with the
+  /// reference's, so that a coordinate means nearly the same motion in both: what a
+  /// sensitivity by a directional difference between the two models needs. Throws
+  /// ReductionError when the count of coordinates differs (a mode crossed the cutoff) or a
+  /// vector's cosine to the reference's is below kMinNeighbourCosine (modes of nearly equal frequency mixed).
+  ReducedBridge(std::shared_ptr<const Bridge> bridge, const ReductionSpec& spec, const ReducedBridge& reference);
+  /// The smallest cosine, in the reference's mass, between a neighbour's basis vector and
+  /// the reference's (ReducedBridge's neighbour constructor).
+  static constexpr double kMinNeighbourCosine = 0.99;
 
   [[nodiscard]] const Bridge& bridge() const { return *bridge_; }
   /// Number of generalised coordinates; each is the amplitude (m) of its basis vector,
@@ -94,6 +104,7 @@ class ReducedBridge {
 
  private:
   void build_basis(const ReductionSpec& spec);
+  void align_with(const ReducedBridge& reference);
   void build_splines();
 
   std::shared_ptr<const Bridge> bridge_;

@@ -1,0 +1,174 @@
+// Forward sensitivities (IDAS) against central finite differences of whole reruns, on the
+// sprung mass crossing a beam (docs/theory.md, "Sensitivities"): per parameter, every history
+// column's derivative and every peak's, within 1e-3 of the column's scale or within the
+// finite differences' own error bound, whichever is larger.
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <string>
+#include <tuple>
+#include <vector>
+
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+
+#include "app/run/sensitivities.hpp"
+#include "model/bridge/reduced_bridge.hpp"
+#include "tests/support/run_scenario.hpp"
+
+namespace monovbi {
+namespace {
+
+/// The Yang & Yau sprung mass on a coarser, damped beam whose lateral bending differs from its
+/// vertical (no repeated frequencies): cheap enough for the fast suite, with every effect a
+/// parameter has (the static start, the beam's modes, the contact) in it.
+std::vector<Override> sprung_mass_overrides(const std::string& reduction, double rtol) {
+  return {parse_override("bridge.elements_per_span=10"),   parse_override("bridge.damping.ratio=0.02"),
+          parse_override("bridge.section.I_lateral=5.0"),  parse_override("output.rate=500.0"),
+          parse_override("bridge.reduction=\"" + reduction + "\""), parse_override("solver.name=\"ida\""),
+          parse_override(fmt::format("solver.rtol={}", rtol))};
+}
+
+struct Studies {
+  SensitivityStudy forward, differences;
+};
+
+/// The same parameters by IDAS (rtol 1e-6) and by finite differences of reruns at rtol 1e-10,
+/// whose noise stays below their truncation.
+Studies both_ways(const std::string& reduction, const std::vector<std::string>& keys) {
+  const std::string file = testing::scenario_path("yang-yau.toml");
+  Studies studies;
+  for (const auto& [rtol, method, study] :
+       {std::tuple{1e-6, SensitivityMethod::forward, &studies.forward},
+        std::tuple{1e-10, SensitivityMethod::finite_differences, &studies.differences}}) {
+    const std::vector<Override> overrides = sprung_mass_overrides(reduction, rtol);
+    const Simulation simulation(load_scenario(file, overrides));
+    (void)run_with_sensitivities(simulation, file, overrides, keys, method, false, *study);
+  }
+  return studies;
+}
+
+/// Every column's derivative over the run, and every peak's, agree: within 1e-3 of the scale
+/// plus the finite differences' own bound (the two errors add). The scale of a column is the
+/// largest derivative of any column in its unit: a motion that is zero by symmetry (the
+/// beam's lateral sway under a vertical load) carries only round-off divided by the step,
+/// 1e-7 of the vertical motion's, which no relative test of its own could judge.
+void expect_agreement(const Studies& s, const std::string& key) {
+  const History &f = s.forward.table, &d = s.differences.table;
+  ASSERT_EQ(f.columns, d.columns);
+  ASSERT_EQ(f.rows.size(), d.rows.size());
+  const auto& peaks = s.differences.summary["parameters"][key]["peaks"];
+  const auto& forward_peaks = s.forward.summary["parameters"][key]["peaks"];
+  const auto largest = [&](std::size_t k) {
+    double value = 0.0;
+    for (const auto& row : d.rows) value = std::max(value, std::abs(row[k]));
+    return value;
+  };
+  std::map<std::string, double> unit_scale;
+  for (std::size_t k = 1; k < d.columns.size(); ++k)
+    if (d.columns[k].ends_with("/d(" + key + ")")) unit_scale[d.units[k]] = std::max(unit_scale[d.units[k]], largest(k));
+  int compared = 0;
+  for (std::size_t k = 1; k < d.columns.size(); ++k) {
+    const std::string& name = d.columns[k];
+    if (!name.ends_with("/d(" + key + ")")) continue;
+    const std::string column = name.substr(2, name.find(")/d(") - 2);
+    const double scale = unit_scale[d.units[k]];
+    double worst = 0.0;
+    for (std::size_t row = 0; row < d.rows.size(); ++row)
+      worst = std::max(worst, std::abs(f.rows[row][k] - d.rows[row][k]));
+    const double bound = peaks[column]["history_error"].get<double>();
+    EXPECT_LE(worst, 1e-3 * scale + bound) << name << ": scale " << scale << ", bound " << bound;
+    const double peak = peaks[column]["derivative"].get<double>();
+    const double peak_bound = peaks[column]["derivative_error"].get<double>();
+    if (largest(k) < 1e-3 * scale) continue;  // a peak of round-off: no derivative to compare
+    EXPECT_NEAR(forward_peaks[column]["derivative"].get<double>(), peak, 1e-3 * std::abs(peak) + peak_bound) << column;
+    ++compared;
+  }
+  EXPECT_GE(compared, 4) << key;  // the beam's deflection and acceleration, the car's
+}
+
+class SprungMassSensitivity : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(SprungMassSensitivity, AgreesWithCentralDifferencesOfReruns) {
+  const Studies studies = both_ways("none", {GetParam()});
+  EXPECT_EQ(studies.forward.model_runs, 1);
+  EXPECT_EQ(studies.differences.model_runs, 5);
+  expect_agreement(studies, GetParam());
+}
+
+INSTANTIATE_TEST_SUITE_P(Parameters, SprungMassSensitivity,
+                         ::testing::Values("bridge.section.E", "bridge.section.mass_per_length", "vehicle.stiffness",
+                                           "vehicle.mass"),
+                         [](const auto& info) {
+                           std::string name = info.param.substr(info.param.rfind('.') + 1);
+                           std::erase(name, '_');
+                           return name;
+                         });
+
+// On the reduced bridge the girder's E and mass change the mode shapes: the neighbour keeps
+// the reference's coordinates (their signs) and the two models' difference is the derivative
+// of the reduced model itself.
+TEST(Sensitivities, ReducedBridgeAgreesWithCentralDifferencesOfReruns) {
+  const Studies studies = both_ways("modal", {"bridge.section.E", "bridge.section.mass_per_length"});
+  expect_agreement(studies, "bridge.section.E");
+  expect_agreement(studies, "bridge.section.mass_per_length");
+}
+
+// A closed form: the beam's static deflection is ∝ 1/E, so its normalised sensitivity is −1
+// once the dynamics are gone, here with the car crawling over the beam at 3 km/h (whose
+// dynamic part moves it by 5.5e-5).
+TEST(Sensitivities, CrawlingDeflectionScalesAsOneOverE) {
+  const std::string file = testing::scenario_path("yang-yau.toml");
+  std::vector<Override> overrides = sprung_mass_overrides("none", 1e-6);
+  overrides.push_back(parse_override("vehicle.speed_kmh=3.0"));
+  overrides.push_back(parse_override("output.rate=20.0"));
+  const Simulation simulation(load_scenario(file, overrides));
+  SensitivityStudy study;
+  (void)run_with_sensitivities(simulation, file, overrides, {"bridge.section.E"}, SensitivityMethod::forward, false,
+                               study);
+  const double normalised = study.summary["parameters"]["bridge.section.E"]["peaks"]["span1.mid.uz"]["normalised"];
+  EXPECT_NEAR(normalised, -1.0, 2e-4);
+}
+
+// A key that cannot be differentiated is refused before anything runs, naming file and key.
+TEST(Sensitivities, RefusesWhatItCannotDifferentiate) {
+  const std::string file = testing::scenario_path("yang-yau.toml");
+  const std::vector<Override> overrides = sprung_mass_overrides("none", 1e-6);
+  const Simulation simulation(load_scenario(file, overrides));
+  const auto refused = [&](const std::vector<std::string>& keys, const std::string& says) {
+    SensitivityStudy study;
+    try {
+      (void)run_with_sensitivities(simulation, file, overrides, keys, SensitivityMethod::forward, false, study);
+      ADD_FAILURE() << keys.front() << " was accepted";
+    } catch (const ScenarioError& e) {
+      EXPECT_NE(std::string(e.what()).find(says), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find(file), std::string::npos) << e.what();
+    }
+  };
+  refused({"bridge.spans"}, "not a key a run can be differentiated by");
+  refused({"vehicle.parameters.bogie_mass"}, "belongs to a monorail train");
+  refused({"bridge.piers.height"}, "does not apply");
+  refused({"vehicle.mass", "vehicle.mass"}, "named twice");
+  refused({"vehicle.damping"}, "its value is 0");
+}
+
+// A neighbour whose reduced basis would not be the same coordinates is refused: the beam's
+// vertical and lateral bending modes are one repeated frequency when I_lateral = I_vertical.
+TEST(Sensitivities, ReducedBasisThatMixesIsRefused) {
+  const std::string file = testing::scenario_path("yang-yau.toml");
+  const std::vector<Override> overrides = {parse_override("bridge.reduction=\"modal\""),
+                                           parse_override("solver.name=\"ida\"")};
+  const Simulation simulation(load_scenario(file, overrides));
+  SensitivityStudy study;
+  try {
+    (void)run_with_sensitivities(simulation, file, overrides, {"bridge.section.E"}, SensitivityMethod::forward, false,
+                                 study);
+    ADD_FAILURE() << "accepted";
+  } catch (const ScenarioError& e) {
+    EXPECT_NE(std::string(e.what()).find("modes of nearly equal frequency mix"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace monovbi
