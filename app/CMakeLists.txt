@@ -9,7 +9,9 @@ add_library(monovbi_app
   # Checks against closed forms, measured records, other codes and a refined rerun.
   validate/measured.cpp validate/validate.cpp validate/history_check.cpp validate/error_estimate.cpp
   # Many runs: the sweep table, threads, processes and MPI.
-  sweep/sweep.cpp sweep/sweep_table.cpp sweep/sweep_run.cpp sweep/sweep_processes.cpp)
+  sweep/sweep.cpp sweep/sweep_table.cpp sweep/sweep_run.cpp sweep/sweep_processes.cpp
+  # Fitting scenario keys to a measured record.
+  calibrate/calibrate.cpp)
 monovbi_layer(monovbi_app app app)
 # The closed forms that `monovbi validate` checks against (validation/closed_forms/).
 target_include_directories(monovbi_app PRIVATE ${PROJECT_SOURCE_DIR})

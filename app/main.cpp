@@ -24,6 +24,7 @@
 #include "app/run/range_checks.hpp"
 #include "app/scenario/scenario.hpp"
 #include "app/run/simulation.hpp"
+#include "app/calibrate/calibrate.hpp"
 #include "app/run/sensitivities.hpp"
 #include "app/run/studies.hpp"
 #include "app/sweep/sweep.hpp"
@@ -186,6 +187,81 @@ int run_command(const RunArguments& args) {
     std::cout.flush();
   }
   print_warnings(std::cerr, summary["warnings"]);  // --quiet too: the results may be outside the model's range
+  return 0;
+}
+
+struct CalibrateArguments {
+  std::string scenario, measured, solver, out;
+  std::vector<std::string> fit, sets, bounds;
+  std::vector<double> band, window;
+  int order = 4;
+  std::string misfit = "history";
+  bool finite_differences = false;
+  int max_iterations = 30;
+  bool plot = true;
+  bool quiet = false;
+};
+
+/// "KEY=LOW:HIGH" as the key's bounds (SI), or a ScenarioError naming the argument.
+std::pair<std::string, std::pair<double, double>> parse_bounds(const std::string& text) {
+  const auto eq = text.find('='), colon = text.find(':', eq == std::string::npos ? 0 : eq);
+  const auto number = [&](const std::string& part) {
+    std::size_t used = 0;
+    double x = 0.0;
+    try {
+      x = std::stod(part, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used != part.size() || part.empty() || !std::isfinite(x))
+      throw ScenarioError(fmt::format("--bounds {}: expected KEY=LOW:HIGH with two numbers", text));
+    return x;
+  };
+  if (eq == std::string::npos || eq == 0 || colon == std::string::npos)
+    throw ScenarioError(fmt::format("--bounds {}: expected KEY=LOW:HIGH", text));
+  const double low = number(text.substr(eq + 1, colon - eq - 1)), high = number(text.substr(colon + 1));
+  if (!(low < high)) throw ScenarioError(fmt::format("--bounds {}: LOW must be below HIGH", text));
+  return {text.substr(0, eq), {low, high}};
+}
+
+/// docs/measured.md, "Calibration": DIR/calibration.json, calibration.csv, calibrated.toml
+/// (and calibration.png).
+int calibrate_command(const CalibrateArguments& args) {
+  CalibrationOptions options;
+  options.scenario = args.scenario;
+  options.measured = args.measured;
+  options.overrides = overrides_from(args.sets, args.solver);
+  options.keys = args.fit;
+  const Scenario scenario = load_scenario(args.scenario, options.overrides);
+  options.bounds.assign(options.keys.size(), std::nullopt);
+  for (const std::string& text : args.bounds) {
+    const auto [key, bounds] = parse_bounds(text);
+    const auto at = std::find(options.keys.begin(), options.keys.end(), key);
+    if (at == options.keys.end()) throw ScenarioError(fmt::format("--bounds {}: {} is not among --fit", text, key));
+    options.bounds[static_cast<std::size_t>(at - options.keys.begin())] = bounds;
+  }
+  Processing& p = options.processing;
+  if (!args.band.empty()) {
+    if (args.band.size() != 2) throw ScenarioError("--band: expected two numbers, LOW HIGH (Hz; 0 for no edge)");
+    p.band_low_hz = args.band[0], p.band_high_hz = args.band[1];
+  }
+  if (!args.window.empty()) p.window = {args.window[0], args.window[1]};
+  p.filter_order = args.order;
+  check_processing(p, "calibrate");
+  if (args.misfit != "history" && args.misfit != "rms")
+    throw ScenarioError(fmt::format("--misfit {}: expected history or rms", args.misfit));
+  options.misfit = args.misfit == "history" ? Misfit::history : Misfit::rms;
+  options.method = args.finite_differences ? SensitivityMethod::finite_differences : SensitivityMethod::forward;
+  options.max_iterations = args.max_iterations;
+  const CalibrationResult result = calibrate(options, args.quiet ? nullptr : &std::cerr);
+  const auto dir = output_dir(args.out, scenario, "calibrate");
+  write_calibration(dir, options, result);
+  if (args.plot) run_plot_script("plot_calibration.py", dir, "rerun with --no-plot for the files alone");
+  if (!args.quiet) {
+    print_calibration(std::cout, result);
+    fmt::print("\nwrote {}/calibration.json, calibration.csv, calibrated.toml{}\n", dir.string(),
+               args.plot ? ", calibration.png" : "");
+  }
   return 0;
 }
 
@@ -352,6 +428,34 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, 4096));
   sweep->add_flag("--resume", sweep_args.resume, "Continue an interrupted sweep in --out, skipping complete cases");
 
+  CalibrateArguments calibrate_args;
+  CLI::App* calibrate_app = app.add_subcommand(
+      "calibrate", "Fit scenario keys to a measured time history: values, standard errors, correlations and a "
+                   "calibrated scenario (docs/measured.md)");
+  calibrate_app->add_option("scenario", calibrate_args.scenario, "Scenario file (TOML)")->required();
+  calibrate_app->add_option("--measured", calibrate_args.measured, "Measured time history (CSV, docs/measured.md)")
+      ->required();
+  calibrate_app->add_option("--fit", calibrate_args.fit, "The keys to fit, comma-separated (those of --sensitivities)")
+      ->delimiter(',')
+      ->required();
+  calibrate_app->add_option("--bounds", calibrate_args.bounds,
+                            "KEY=LOW:HIGH in the key's SI unit (default: a tenth to ten times the start)");
+  calibrate_app->add_option("--solver", calibrate_args.solver, "Integrator (ida for forward sensitivities)");
+  calibrate_app->add_option("--set", calibrate_args.sets, "Override a key of the scenario: section.key=value");
+  calibrate_app->add_option("--band", calibrate_args.band, "Band-pass edges LOW HIGH in Hz (0: no edge), zero phase")
+      ->expected(2);
+  calibrate_app->add_option("--order", calibrate_args.order, "Butterworth order of the band-pass (default 4)");
+  calibrate_app->add_option("--window", calibrate_args.window, "Time window START END in s (default: all)")->expected(2);
+  calibrate_app->add_option("--misfit", calibrate_args.misfit,
+                            "history (each filtered sample, default) or rms (each channel's RMS)");
+  calibrate_app->add_flag("--finite-differences", calibrate_args.finite_differences,
+                          "The Jacobian by central differences over reruns, for any integrator");
+  calibrate_app->add_option("--max-iterations", calibrate_args.max_iterations, "Levenberg–Marquardt iterations (30)")
+      ->check(CLI::Range(1, 1000));
+  calibrate_app->add_option("--out", calibrate_args.out, "Output folder (default out/<name>/calibrate/)");
+  calibrate_app->add_flag("!--no-plot", calibrate_args.plot, "Write the files without calibration.png");
+  calibrate_app->add_flag("--quiet", calibrate_args.quiet, "Print nothing on success");
+
   ValidateArguments validate_args;
   CLI::App* validate = app.add_subcommand(
       "validate", "Compare with measured records, or (no file) run the analytical cases: DIR/validation.csv and "
@@ -402,6 +506,7 @@ int main(int argc, char** argv) {
     if (*modes) return modes_command(modes_args);
     if (*irregularity) return irregularity_command(irregularity_args);
     if (*sweep) return sweep_command(sweep_args);
+    if (*calibrate_app) return calibrate_command(calibrate_args);
     if (*validate) {
       validate_args.tolerance_given = validate->count("--tolerance") > 0;
       return validate_command(validate_args, data_directory());

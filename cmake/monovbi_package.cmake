@@ -39,7 +39,7 @@ install(FILES ${PROJECT_BINARY_DIR}/monovbiConfig.cmake ${PROJECT_BINARY_DIR}/mo
 # ../scenarios/jiaoxin.toml).
 set(MONOVBI_INSTALL_DATADIR ${CMAKE_INSTALL_DATADIR}/monovbi)
 install(DIRECTORY scenarios DESTINATION ${MONOVBI_INSTALL_DATADIR} FILES_MATCHING PATTERN "*.toml")
-install(FILES scripts/plot_irregularity.py scripts/plot_validation.py scripts/quicklook.py scripts/read_results_h5.py
+install(FILES scripts/plot_irregularity.py scripts/plot_validation.py scripts/plot_calibration.py scripts/quicklook.py scripts/read_results_h5.py
         DESTINATION ${MONOVBI_INSTALL_DATADIR}/scripts)
 install(FILES validation/example.toml DESTINATION ${MONOVBI_INSTALL_DATADIR}/validation)
 install(DIRECTORY validation/measured validation/history DESTINATION ${MONOVBI_INSTALL_DATADIR}/validation

@@ -20,6 +20,8 @@
 #include "analysis/comfort.hpp"
 #include "analysis/filter.hpp"
 #include "analysis/signal.hpp"
+#include "app/calibrate/calibrate.hpp"
+#include "app/run/sensitivities.hpp"
 #include "app/validate/error_estimate.hpp"
 #include "app/output/output.hpp"
 #include "app/output/provenance.hpp"
@@ -180,6 +182,107 @@ py::dict run(const Scenario& scenario, int error_estimate_runs, bool progress, c
   out["tyres"] = columns_of(result->tyres);
   out["summary"] = to_python(summary);
   out["counters"] = counters_of(result->counters, result->solver_name);
+  return out;
+}
+
+/// `monovbi run --sensitivities` without its files: run() with `sensitivities` (sensitivities.csv's
+/// columns) and summary["sensitivities"]. The scenario must come from a file: its neighbours
+/// are built from the file and the overrides.
+py::dict sensitivities(const std::filesystem::path& file, const std::vector<std::string>& sets,
+                       const std::vector<std::string>& keys, bool finite_differences) {
+  const std::vector<Override> overrides = parse_overrides(sets);
+  RunResult result;
+  nlohmann::ordered_json summary;
+  {
+    py::gil_scoped_release release;
+    const Scenario scenario = load_scenario(file, overrides);
+    const SensitivityMethod method =
+        finite_differences ? SensitivityMethod::finite_differences : SensitivityMethod::forward;
+    if (method == SensitivityMethod::forward && !make_integrator(scenario.solver)->has_sensitivities())
+      throw ScenarioError(fmt::format("{}: sensitivities: solver.name = \"{}\" has no forward sensitivities (use "
+                                      "solver=\"ida\", or finite_differences=True)",
+                                      file.string(), scenario.solver.name));
+    const Simulation simulation(scenario);
+    SensitivityStudy study;
+    result = run_with_sensitivities(simulation, file, overrides, keys, method, false, study);
+    result.sensitivities = std::move(study.table);
+    summary = make_summary(simulation, result);
+    summary["sensitivities"] = std::move(study.summary);
+    summary["provenance"] = provenance_of(scenario, sets);
+  }
+  py::dict out;
+  out["history"] = columns_of(result.history);
+  out["tyres"] = columns_of(result.tyres);
+  out["sensitivities"] = columns_of(result.sensitivities);
+  out["summary"] = to_python(summary);
+  out["counters"] = counters_of(result.counters, result.solver_name);
+  return out;
+}
+
+/// `monovbi calibrate` without its files: calibration.json's content, the fitted values, their
+/// standard errors and correlations as arrays, the records before and after, and the
+/// calibrated scenario's overrides.
+py::dict calibrate(const std::filesystem::path& file, const std::vector<std::string>& sets,
+                   const std::filesystem::path& measured, const std::vector<std::string>& keys,
+                   const std::vector<std::optional<std::pair<double, double>>>& bounds, const std::vector<double>& band,
+                   int order, const std::vector<double>& window, const std::string& misfit, bool finite_differences,
+                   int max_iterations, bool progress) {
+  CalibrationOptions options;
+  options.scenario = file;
+  options.measured = measured;
+  options.overrides = parse_overrides(sets);
+  options.keys = keys;
+  options.bounds = bounds;
+  if (!band.empty()) {
+    if (band.size() != 2) throw ScenarioError("band: expected two numbers, (low, high) in Hz (0: no edge)");
+    options.processing.band_low_hz = band[0], options.processing.band_high_hz = band[1];
+  }
+  if (!window.empty()) {
+    if (window.size() != 2) throw ScenarioError("window: expected two numbers, (start, end) in s");
+    options.processing.window = {window[0], window[1]};
+  }
+  options.processing.filter_order = order;
+  check_processing(options.processing, "calibrate");
+  if (misfit != "history" && misfit != "rms")
+    throw ScenarioError(fmt::format("misfit {}: expected history or rms", misfit));
+  options.misfit = misfit == "history" ? Misfit::history : Misfit::rms;
+  options.method = finite_differences ? SensitivityMethod::finite_differences : SensitivityMethod::forward;
+  options.max_iterations = max_iterations;
+  CalibrationResult result;
+  {
+    py::gil_scoped_release release;
+    result = monovbi::calibrate(options, progress ? &std::cerr : nullptr);
+  }
+  py::dict out;
+  out["summary"] = to_python(calibration_summary(options, result));
+  std::vector<double> values, errors;
+  for (const FittedParameter& p : result.parameters) values.push_back(p.value), errors.push_back(p.standard_error);
+  out["keys"] = keys;
+  out["values"] = to_array(values);
+  out["standard_errors"] = to_array(errors);
+  const auto n = static_cast<py::ssize_t>(result.parameters.size());
+  py::array_t<double> correlation({n, n});
+  auto c = correlation.mutable_unchecked<2>();
+  for (py::ssize_t i = 0; i < n; ++i)
+    for (py::ssize_t j = 0; j < n; ++j) c(i, j) = result.correlation(i, j);
+  out["correlation"] = std::move(correlation);
+  py::dict records;
+  for (std::size_t k = 0; k < result.channels.size(); ++k) {
+    py::dict channel;
+    channel["t"] = to_array([&] {
+      std::vector<double> t;
+      for (std::size_t i = 0; i < result.measured[k].x.size(); ++i) t.push_back(result.measured[k].time(i));
+      return t;
+    }());
+    channel["measured"] = to_array(result.measured[k].x);
+    channel["before"] = to_array(result.before[k].x);
+    channel["after"] = to_array(result.after[k].x);
+    records[py::str(result.channels[k])] = std::move(channel);
+  }
+  out["records"] = std::move(records);
+  std::vector<std::string> overrides;
+  for (const Override& o : result.fitted_overrides) overrides.push_back(o.key + "=" + o.value);
+  out["calibrated_overrides"] = overrides;
   return out;
 }
 
@@ -379,6 +482,11 @@ PYBIND11_MODULE(_monovbi, m) {
   m.def("run", &run, py::arg("scenario"), py::arg("error_estimate"), py::arg("progress"), py::arg("sets"),
         py::arg("tables"));
   m.def("modes", &modes, py::arg("scenario"), py::arg("count"), py::arg("vehicle"));
+  m.def("sensitivities", &sensitivities, py::arg("file"), py::arg("sets"), py::arg("keys"),
+        py::arg("finite_differences"));
+  m.def("calibrate", &calibrate, py::arg("file"), py::arg("sets"), py::arg("measured"), py::arg("keys"),
+        py::arg("bounds"), py::arg("band"), py::arg("order"), py::arg("window"), py::arg("misfit"),
+        py::arg("finite_differences"), py::arg("max_iterations"), py::arg("progress"));
   m.def("irregularity", &irregularity, py::arg("scenario"), py::arg("spacing"));
   m.def("sweep", &sweep, py::arg("file"), py::arg("out"), py::arg("jobs"), py::arg("resume"), py::arg("progress"));
   bind_analysis(m);

@@ -42,6 +42,10 @@ const std::vector<DirectKey>& direct_keys() {
       {"bridge.damping.ratio", "1", [](const Scenario& s) { return s.bridge.damping_ratio; }, always},
       {"bridge.piers.height", "m", [](const Scenario& s) { return s.bridge.supports.pier.height; }, has_piers},
       {"bridge.piers.section.E", "Pa", [](const Scenario& s) { return s.bridge.supports.pier.section.E; }, has_piers},
+      {"irregularity.vertical_scale", "1", [](const Scenario& s) { return s.irregularity.vertical_scale; },
+       [](const Scenario& s) { return !s.irregularity.smooth(); }},
+      {"irregularity.lateral_scale", "1", [](const Scenario& s) { return s.irregularity.lateral_scale; },
+       [](const Scenario& s) { return !s.irregularity.smooth(); }},
       {"vehicle.mass", "kg", [](const Scenario& s) { return s.vehicle.mass; }, is_sprung_mass},
       {"vehicle.stiffness", "N/m", [](const Scenario& s) { return s.vehicle.stiffness; }, is_sprung_mass},
       {"vehicle.damping", "N*s/m", [](const Scenario& s) { return s.vehicle.damping; }, is_sprung_mass},
@@ -53,23 +57,25 @@ const std::vector<DirectKey>& direct_keys() {
   return keys;
 }
 
-[[noreturn]] void refuse(const Scenario& scenario, const std::string& key, const std::string& why) {
-  throw ScenarioError(fmt::format("{}: --sensitivities {}: {}", scenario.file.string(), key, why));
+[[noreturn]] void refuse(const Scenario& scenario, const std::string& key, const std::string& why,
+                         std::string_view option = "--sensitivities") {
+  throw ScenarioError(fmt::format("{}: {} {}: {}", scenario.file.string(), option, key, why));
 }
 
 /// A [vehicle.parameters] estimate: its value, the same in every car.
-DifferentiableParameter car_parameter(const Scenario& scenario, const std::string& key) {
+DifferentiableParameter car_parameter(const Scenario& scenario, const std::string& key, std::string_view option) {
   const std::string name = key.substr(kVehicleParameters.size());
-  if (!is_monorail(scenario)) refuse(scenario, key, "[vehicle.parameters] belongs to a monorail train");
+  if (!is_monorail(scenario)) refuse(scenario, key, "[vehicle.parameters] belongs to a monorail train", option);
   std::vector<MonorailCarParameters> cars = monorail_cars(scenario.vehicle);
   std::optional<double> value;
   for (MonorailCarParameters& car : cars) {
     const double* entry = monorail_parameter(car, name);
-    if (!entry) refuse(scenario, key, "not a [vehicle.parameters] name (see docs/vehicle.md)");
+    if (!entry) refuse(scenario, key, "not a [vehicle.parameters] name (see docs/vehicle.md)", option);
     if (value && *value != *entry)
       refuse(scenario, key, fmt::format("differs between the cars ({:g} and {:g}): [vehicle.parameters] sets every car "
                                         "alike, so a change of it would change more than this parameter",
-                                        *value, *entry));
+                                        *value, *entry),
+             option);
     value = *entry;
   }
   return {key, "", *value};  // its unit is in docs/vehicle.md's table, not here
@@ -138,22 +144,25 @@ const std::vector<std::string>& differentiable_keys() {
   return keys;
 }
 
-DifferentiableParameter differentiable_parameter(const Scenario& scenario, const std::string& key) {
+DifferentiableParameter differentiable_parameter(const Scenario& scenario, const std::string& key,
+                                                 std::string_view option) {
   DifferentiableParameter parameter;
   if (key.starts_with(kVehicleParameters)) {
-    parameter = car_parameter(scenario, key);
+    parameter = car_parameter(scenario, key, option);
   } else {
     const auto direct = std::find_if(direct_keys().begin(), direct_keys().end(),
                                      [&](const DirectKey& k) { return key == k.key; });
     if (direct == direct_keys().end())
       refuse(scenario, key, fmt::format("not a key a run can be differentiated by (one of {})",
-                                        fmt::join(differentiable_keys(), ", ")));
-    if (!direct->applies(scenario)) refuse(scenario, key, "does not apply to this scenario's bridge or vehicle");
+                                        fmt::join(differentiable_keys(), ", ")),
+             option);
+    if (!direct->applies(scenario)) refuse(scenario, key, "does not apply to this scenario's bridge or vehicle", option);
     parameter = {key, direct->unit, direct->read(scenario)};
   }
   if (!(parameter.nominal != 0.0) || !std::isfinite(parameter.nominal))
     refuse(scenario, key, fmt::format("its value is {:g}: a sensitivity per relative change needs a nonzero value",
-                                      parameter.nominal));
+                                      parameter.nominal),
+           option);
   return parameter;
 }
 

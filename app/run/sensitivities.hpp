@@ -5,6 +5,7 @@
 
 #include <filesystem>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -26,8 +27,10 @@ const std::vector<std::string>& differentiable_keys();
 
 /// The parameter `key` names in `scenario`; throws ScenarioError naming the file and the key
 /// when it is not a differentiable key, does not apply to this scenario, differs between
-/// the cars, or is zero (a sensitivity per relative change needs p ≠ 0).
-DifferentiableParameter differentiable_parameter(const Scenario& scenario, const std::string& key);
+/// the cars, or is zero (a sensitivity per relative change needs p ≠ 0); `option` names the
+/// command-line option the key came from in that message.
+DifferentiableParameter differentiable_parameter(const Scenario& scenario, const std::string& key,
+                                                 std::string_view option = "--sensitivities");
 
 /// How the sensitivities are formed.
 enum class SensitivityMethod {

@@ -114,6 +114,10 @@ Simulation::Simulation(const Scenario& scenario, const Simulation* reference) : 
   const double travelled = std::max(default_duration(motion, length, full_length), end);
   const double last_station = std::isfinite(travelled) ? motion.station(travelled) : motion.station(end);
   irregularity_ = make_irregularity(scenario, motion.start_station() - length - margin, last_station + margin);
+  if (const IrregularitySpec& spec = scenario.irregularity;
+      irregularity_ && (spec.vertical_scale != 1.0 || spec.lateral_scale != 1.0))
+    irregularity_ =
+        std::make_shared<const TrackIrregularity>(irregularity_->scaled(spec.vertical_scale, spec.lateral_scale));
   if (const auto& joints = scenario.irregularity.joints) {
     JointSpec spec{{0.0}, joints->vertical_step, joints->lateral_step, joints->kink, joints->length};
     for (double L : scenario.bridge.spans) spec.span_starts.push_back(spec.span_starts.back() + L);

@@ -849,6 +849,12 @@ void read_irregularity(KeyReader& keys, IrregularitySpec& irregularity, const st
     irregularity.components = static_cast<int>(*n);
   }
   if (auto measured = keys.optional_string("irregularity.measured")) irregularity.measured = file.parent_path() / *measured;
+  irregularity.vertical_scale =
+      checked(keys, "irregularity.vertical_scale", keys.number_or("irregularity.vertical_scale", 1.0, "1"),
+              [](double x) { return std::isfinite(x) && x >= 0.0; }, "must be a finite factor ≥ 0");
+  irregularity.lateral_scale =
+      checked(keys, "irregularity.lateral_scale", keys.number_or("irregularity.lateral_scale", 1.0, "1"),
+              [](double x) { return std::isfinite(x) && x >= 0.0; }, "must be a finite factor ≥ 0");
 }
 
 /// One table of an [[output.*points]] or [[output.sections]] array: its keys checked against
@@ -1224,6 +1230,23 @@ Override parse_override(const std::string& assignment) {
 Scenario load_scenario(const std::filesystem::path& file, const std::vector<Override>& overrides,
                        bool allow_large_output) {
   return load_scenario(parse_toml_file(file), file, overrides, allow_large_output);
+}
+
+toml::table overridden_table(const std::filesystem::path& file, const std::vector<Override>& overrides) {
+  toml::table root = parse_toml_file(file);
+  std::set<std::string> overridden;
+  for (const Override& o : overrides) {
+    apply_override(root, o, file.string());
+    overridden.insert(o.key);
+  }
+  drop_other_units(root, overridden);
+  for (const char* key : {"vehicle.motion.table", "irregularity.vertical_table", "irregularity.lateral_table",
+                          "irregularity.measured"})
+    if (toml::node* node = root.at_path(key).node(); node && node->is_string()) {
+      const std::filesystem::path path = node->as_string()->get();
+      if (path.is_relative()) *node->as_string() = std::filesystem::absolute(file.parent_path() / path).string();
+    }
+  return root;
 }
 
 Scenario load_scenario(toml::table root, const std::filesystem::path& file, const std::vector<Override>& overrides,

@@ -141,6 +141,9 @@ struct IrregularitySpec {
   double wavelength_min = 1.0, wavelength_max = 50.0;  ///< m
   int components = 2000;
   std::optional<std::filesystem::path> measured;  ///< CSV x, vertical, lateral (m): replaces sampling
+  /// Factors on the profiles' amplitudes (the PSDs times their squares), sampled or measured,
+  /// the lateral one on the guide and stabilising faces alike; the joints are not scaled.
+  double vertical_scale = 1.0, lateral_scale = 1.0;
   std::optional<std::filesystem::path> vertical_table, lateral_table;  ///< CSV (Ω, S) for "table"
   std::optional<std::array<double, 3>> vertical_rational, lateral_rational;  ///< α, β, n for "rational"
   /// [irregularity.joints]: the steps and kinks at the joints between spans, one value per

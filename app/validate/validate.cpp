@@ -25,18 +25,6 @@ namespace {
 
 constexpr double pi = std::numbers::pi;
 
-/// The override that runs `scenario` at speed_kmh, in the speed key the file itself uses.
-Override speed_override(const std::filesystem::path& scenario, double speed_kmh) {
-  bool in_metres_per_second = false;
-  try {
-    in_metres_per_second = static_cast<bool>(toml::parse_file(scenario.string()).at_path("vehicle.speed"));
-  } catch (const toml::parse_error&) {
-    // load_scenario reports it with its line
-  }
-  if (in_metres_per_second) return {"vehicle.speed", fmt::format("{:.17g}", speed_kmh / 3.6)};
-  return {"vehicle.speed_kmh", fmt::format("{:.17g}", speed_kmh)};
-}
-
 struct CaseRun {
   RunResult result;
   double rate_hz;
@@ -79,6 +67,17 @@ std::vector<double> family(const std::vector<Mode>& modes, const std::function<b
 }
 
 }  // namespace
+
+Override speed_override(const std::filesystem::path& scenario, double speed_kmh) {
+  bool in_metres_per_second = false;
+  try {
+    in_metres_per_second = static_cast<bool>(toml::parse_file(scenario.string()).at_path("vehicle.speed"));
+  } catch (const toml::parse_error&) {
+    // load_scenario reports it with its line
+  }
+  if (in_metres_per_second) return {"vehicle.speed", fmt::format("{:.17g}", speed_kmh / 3.6)};
+  return {"vehicle.speed_kmh", fmt::format("{:.17g}", speed_kmh)};
+}
 
 void check_band_fits(const Processing& p, double fs, const std::string& where) {
   const double top = std::max(p.band_low_hz, p.band_high_hz);

@@ -43,6 +43,9 @@ double process(const analysis::Record& record, const Processing& processing, con
 analysis::Record filter_and_window(const analysis::Record& record, const Processing& processing,
                                    const std::string& where);
 
+/// The override that runs `scenario` at speed_kmh, in the speed key the file itself uses.
+Override speed_override(const std::filesystem::path& scenario, double speed_kmh);
+
 /// Throws ScenarioError (naming `where`) when a band edge is not below fs/2.
 void check_band_fits(const Processing& processing, double sample_rate_hz, const std::string& where);
 

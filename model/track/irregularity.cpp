@@ -124,6 +124,24 @@ ProfilePoint SumProfile::at(double x) const {
   return {a.value + b.value, a.slope + b.slope, a.curvature + b.curvature};
 }
 
+ProfilePoint ScaledProfile::at(double x) const {
+  const ProfilePoint p = profile_->at(x);
+  return {factor_ * p.value, factor_ * p.slope, factor_ * p.curvature};
+}
+
+TrackIrregularity TrackIrregularity::scaled(double vertical, double lateral) const {
+  const auto scale = [](const std::shared_ptr<const Profile>& profile,
+                        double factor) -> std::shared_ptr<const Profile> {
+    if (!profile || factor == 1.0) return profile;
+    return std::make_shared<const ScaledProfile>(profile, factor);
+  };
+  TrackIrregularity result = *this;
+  result.vertical_ = scale(vertical_, vertical);
+  result.lateral_ = scale(lateral_, lateral);
+  result.stabilising_ = scale(stabilising_, lateral);
+  return result;
+}
+
 TrackIrregularity TrackIrregularity::with_joints(const JointSpec& joints) const {
   const auto add = [](const std::shared_ptr<const Profile>& base,
                       std::shared_ptr<const Profile> joint) -> std::shared_ptr<const Profile> {

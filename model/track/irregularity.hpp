@@ -74,6 +74,17 @@ class SumProfile final : public Profile {
   std::shared_ptr<const Profile> a_, b_;
 };
 
+/// A profile times a factor: a spectrum's amplitude scaled, its PSD by the factor's square.
+class ScaledProfile final : public Profile {
+ public:
+  ScaledProfile(std::shared_ptr<const Profile> profile, double factor) : profile_(std::move(profile)), factor_(factor) {}
+  [[nodiscard]] ProfilePoint at(double x) const override;
+
+ private:
+  std::shared_ptr<const Profile> profile_;
+  double factor_;
+};
+
 /// The irregularity every contact reads at its own station: the running surface's vertical
 /// profile, the guide surfaces' lateral profile and the stabilising surfaces' lateral
 /// profile (the guide one unless given its own). An unset profile is zero everywhere and
@@ -102,6 +113,9 @@ class TrackIrregularity {
   /// surface, the lateral one to the guide and the stabilising faces alike (a joint's step
   /// shifts the whole beam end).
   [[nodiscard]] TrackIrregularity with_joints(const JointSpec& joints) const;
+  /// This irregularity with its vertical profile times `vertical` and its lateral ones (guide
+  /// and stabilising faces) times `lateral`; a factor of 1 leaves its profile as it is.
+  [[nodiscard]] TrackIrregularity scaled(double vertical, double lateral) const;
 
  private:
   static ProfilePoint read(const std::shared_ptr<const Profile>& p, double x) { return p ? p->at(x) : ProfilePoint{}; }

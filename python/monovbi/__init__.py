@@ -22,7 +22,8 @@ from ._monovbi import (ScenarioError, SolverError, SosFilter, butterworth_bandpa
                        resample, rms, sperling_correction, sperling_index, weighted_rms)
 
 __all__ = [
-    "Scenario", "Result", "SweepResult", "ScenarioError", "SolverError", "load", "run", "modes", "irregularity",
+    "Scenario", "Result", "SweepResult", "ScenarioError", "SolverError", "load", "run", "sensitivities", "calibrate",
+    "modes", "irregularity",
     "sweep", "SosFilter", "butterworth_lowpass", "butterworth_highpass", "butterworth_bandpass", "iso2631_filter",
     "iso2631_analog_response", "comfort_weighting", "weighted_rms", "sperling_index", "sperling_correction",
     "peak_abs", "rms", "resample",
@@ -149,6 +150,56 @@ def run(scenario, solver=None, progress=False, error_estimate=0):
         raise ScenarioError(f"error_estimate {error_estimate}: expected 2 or 3 (0: as the scenario)")
     tables = scenario._source if isinstance(scenario._source, dict) else None
     return Result(_monovbi.run(scenario._native, error_estimate, bool(progress), scenario._sets, tables))
+
+
+def _from_file(scenario, what):
+    """The file and overrides of a scenario given by its path or loaded from one."""
+    if not isinstance(scenario, Scenario):
+        scenario = load(scenario)
+    if isinstance(scenario._source, dict):
+        raise ScenarioError(f"{what}: the scenario must come from a file (its neighbours are rebuilt from it), not a dict")
+    return scenario
+
+
+def sensitivities(scenario, keys, solver=None, finite_differences=False):
+    """A run with the sensitivities of its history and peaks to scenario keys, as `monovbi run
+    --sensitivities` (docs/output.md, "Sensitivities"). keys: a list ("bridge.section.E", …) or
+    one comma-separated string. solver: another integrator (forward sensitivities need "ida").
+    finite_differences: central differences over reruns instead, for any integrator. Returns a
+    Result whose `sensitivities` maps "d(COLUMN)/d(KEY)" (and "t") to 1-D arrays, in the
+    column's unit per the key's; summary["sensitivities"] holds the peaks' derivatives."""
+    scenario = _from_file(scenario, "sensitivities")
+    sets = list(scenario._sets) + ([f"solver.name={_toml(str(solver))}"] if solver else [])
+    if isinstance(keys, str):
+        keys = [k for k in keys.split(",") if k]
+    native = _monovbi.sensitivities(_Path(scenario._source), sets, [str(k) for k in keys], bool(finite_differences))
+    result = Result(native)
+    result.sensitivities = native["sensitivities"]
+    return result
+
+
+def calibrate(scenario, measured, fit, solver=None, bounds=None, band=None, order=4, window=None, misfit="history",
+              finite_differences=False, max_iterations=30, progress=False):
+    """Fits scenario keys to a measured time history, as `monovbi calibrate` (docs/measured.md,
+    "Calibration"), without writing files. fit: the keys (list or comma-separated string).
+    bounds: {key: (low, high)} in the keys' SI units (default: a tenth to ten times the start).
+    band: (low_hz, high_hz); window: (start_s, end_s); misfit: "history" or "rms". Returns a dict:
+    keys, values, standard_errors (numpy arrays), correlation (2-D array), summary
+    (calibration.json's content), records (per channel: t, measured, before, after, filtered as
+    fitted) and calibrated_overrides (["key=value", …] that make the calibrated scenario)."""
+    scenario = _from_file(scenario, "calibrate")
+    sets = list(scenario._sets) + ([f"solver.name={_toml(str(solver))}"] if solver else [])
+    if isinstance(fit, str):
+        fit = [k for k in fit.split(",") if k]
+    fit = [str(k) for k in fit]
+    bounds = dict(bounds or {})
+    unknown = [k for k in bounds if k not in fit]
+    if unknown:
+        raise ScenarioError(f"bounds: {unknown[0]} is not among fit")
+    per_key = [tuple(float(x) for x in bounds[k]) if k in bounds else None for k in fit]
+    return _monovbi.calibrate(_Path(scenario._source), sets, _Path(measured), fit, per_key,
+                              [float(x) for x in (band or [])], int(order), [float(x) for x in (window or [])],
+                              str(misfit), bool(finite_differences), int(max_iterations), bool(progress))
 
 
 def modes(scenario, count=12, vehicle=False):

@@ -22,6 +22,7 @@ ROOMS = {
     "app/output": ["app/scenario", "app/run"],
     "app/validate": ["app/scenario", "app/run", "app/output"],
     "app/sweep": ["app/scenario", "app/run", "app/output"],
+    "app/calibrate": ["app/scenario", "app/run", "app/output", "app/validate"],
 }
 # Files at a layer's top, where its rooms meet, and what they may include.
 JOINS = {
