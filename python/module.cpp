@@ -188,8 +188,8 @@ py::dict run(const Scenario& scenario, int error_estimate_runs, bool progress, c
 /// `monovbi run --sensitivities` without its files: run() with `sensitivities` (sensitivities.csv's
 /// columns) and summary["sensitivities"]. The scenario must come from a file: its neighbours
 /// are built from the file and the overrides.
-py::dict sensitivities(const std::filesystem::path& file, const std::vector<std::string>& sets,
-                       const std::vector<std::string>& keys, bool finite_differences) {
+py::dict run_sensitivities(const std::filesystem::path& file, const std::vector<std::string>& sets,
+                           const std::vector<std::string>& keys, bool finite_differences) {
   const std::vector<Override> overrides = parse_overrides(sets);
   RunResult result;
   nlohmann::ordered_json summary;
@@ -222,11 +222,11 @@ py::dict sensitivities(const std::filesystem::path& file, const std::vector<std:
 /// `monovbi calibrate` without its files: calibration.json's content, the fitted values, their
 /// standard errors and correlations as arrays, the records before and after, and the
 /// calibrated scenario's overrides.
-py::dict calibrate(const std::filesystem::path& file, const std::vector<std::string>& sets,
-                   const std::filesystem::path& measured, const std::vector<std::string>& keys,
-                   const std::vector<std::optional<std::pair<double, double>>>& bounds, const std::vector<double>& band,
-                   int order, const std::vector<double>& window, const std::string& misfit, bool finite_differences,
-                   int max_iterations, bool progress) {
+py::dict calibrate_record(const std::filesystem::path& file, const std::vector<std::string>& sets,
+                          const std::filesystem::path& measured, const std::vector<std::string>& keys,
+                          const std::vector<std::optional<std::pair<double, double>>>& bounds,
+                          const std::vector<double>& band, int order, const std::vector<double>& window,
+                          const std::string& misfit, bool finite_differences, int max_iterations, bool progress) {
   CalibrationOptions options;
   options.scenario = file;
   options.measured = measured;
@@ -482,9 +482,9 @@ PYBIND11_MODULE(_monovbi, m) {
   m.def("run", &run, py::arg("scenario"), py::arg("error_estimate"), py::arg("progress"), py::arg("sets"),
         py::arg("tables"));
   m.def("modes", &modes, py::arg("scenario"), py::arg("count"), py::arg("vehicle"));
-  m.def("sensitivities", &sensitivities, py::arg("file"), py::arg("sets"), py::arg("keys"),
+  m.def("sensitivities", &run_sensitivities, py::arg("file"), py::arg("sets"), py::arg("keys"),
         py::arg("finite_differences"));
-  m.def("calibrate", &calibrate, py::arg("file"), py::arg("sets"), py::arg("measured"), py::arg("keys"),
+  m.def("calibrate", &calibrate_record, py::arg("file"), py::arg("sets"), py::arg("measured"), py::arg("keys"),
         py::arg("bounds"), py::arg("band"), py::arg("order"), py::arg("window"), py::arg("misfit"),
         py::arg("finite_differences"), py::arg("max_iterations"), py::arg("progress"));
   m.def("irregularity", &irregularity, py::arg("scenario"), py::arg("spacing"));
