@@ -60,7 +60,7 @@ std::filesystem::path synthetic_record(const std::vector<Override>& truth, const
   return path;
 }
 
-CalibrationOptions options_for(const std::filesystem::path& record, const std::vector<std::string>& keys) {
+CalibrationOptions calibration_options_for(const std::filesystem::path& record, const std::vector<std::string>& keys) {
   CalibrationOptions options;
   options.scenario = testing::scenario_path("yang-yau.toml");
   options.measured = record;
@@ -75,7 +75,7 @@ TEST(Calibration, RecoversTheValuesOfASyntheticRecord) {
   const auto record = synthetic_record({parse_override(fmt::format("bridge.section.E={}", E)),
                                         parse_override(fmt::format("vehicle.mass={}", mass))},
                                        {"span1.mid.az", "car1.az"}, 0.05, 20261224);
-  const CalibrationResult result = calibrate(options_for(record, {"bridge.section.E", "vehicle.mass"}), nullptr);
+  const CalibrationResult result = calibrate(calibration_options_for(record, {"bridge.section.E", "vehicle.mass"}), nullptr);
   ASSERT_EQ(result.parameters.size(), 2U);
   EXPECT_TRUE(result.identifiable);
   EXPECT_TRUE(result.inseparable.empty());
@@ -97,7 +97,7 @@ TEST(Calibration, SaysWhenTwoKeysCannotBeToldApart) {
   const auto record = synthetic_record({parse_override("bridge.section.E=3.0e9")}, {"span1.mid.az", "car1.az"}, 0.05, 7);
   const CalibrationResult result =
       calibrate([&] {
-        CalibrationOptions options = options_for(record, {"bridge.section.E", "bridge.section.I_vertical"});
+        CalibrationOptions options = calibration_options_for(record, {"bridge.section.E", "bridge.section.I_vertical"});
         options.max_iterations = 3;  // the verdict is the Jacobian's, not the optimum's
         return options;
       }(), nullptr);
@@ -112,7 +112,7 @@ TEST(Calibration, SaysWhenTwoKeysCannotBeToldApart) {
 
 TEST(Calibration, WritesACalibratedScenarioThatRunsAsItIs) {
   const auto record = synthetic_record({parse_override("vehicle.mass=5500.0")}, {"car1.az"}, 0.05, 3);
-  const CalibrationOptions options = options_for(record, {"vehicle.mass"});
+  const CalibrationOptions options = calibration_options_for(record, {"vehicle.mass"});
   const CalibrationResult result = calibrate(options, nullptr);
   const auto dir = testing::fresh_dir("calibration", "written");
   write_calibration(dir, options, result);

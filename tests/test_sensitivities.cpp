@@ -82,6 +82,7 @@ void expect_agreement(const Studies& s, const std::string& key) {
     const double peak = peaks[column]["derivative"].get<double>();
     const double peak_bound = peaks[column]["derivative_error"].get<double>();
     if (largest(k) < 1e-3 * scale) continue;  // a peak of round-off: no derivative to compare
+    if (forward_peaks[column]["time"] != peaks[column]["time"]) continue;  // two samples nearly tie
     EXPECT_NEAR(forward_peaks[column]["derivative"].get<double>(), peak, 1e-3 * std::abs(peak) + peak_bound) << column;
     ++compared;
   }

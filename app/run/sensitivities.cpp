@@ -94,14 +94,18 @@ Scenario neighbour_scenario(const std::filesystem::path& file, std::vector<Overr
   return load_scenario(file, overrides, force);
 }
 
+/// How many times |D(h) − D(2h)| the finite differences' error bound is: that difference is
+/// three times D(h)'s truncation c·h² but only about one standard deviation of its noise (the
+/// reruns' solver noise in D grows as 1/h, so D(2h) carries half of it).
+constexpr double kErrorBoundFactor = 3.0;
+
 /// study.table's columns and summary for one parameter from its column derivatives
-/// ∂(column)/∂ε (derivative, rows as the history's), its peaks' derivatives per ε where they
-/// were formed apart (finite differences: from the reruns' own peaks) and their estimated
-/// error bounds per ε, for the peak and over the whole history (empty: none).
+/// ∂(column)/∂ε (derivative, rows as the history's) and, for finite differences, the same at
+/// twice the step (coarse), whose difference from them bounds their error. A peak's
+/// derivative is its reading's, signed, at the run's peak time, by either method: the
+/// magnitude's derivative where the peak does not move to another sample.
 void add_parameter(const History& history, const DifferentiableParameter& parameter, const History& derivative,
-                   const std::vector<std::optional<double>>& peak_derivatives,
-                   const std::vector<double>& peak_errors, const std::vector<double>& history_errors,
-                   SensitivityStudy& study) {
+                   const History* coarse, SensitivityStudy& study) {
   const double p = parameter.nominal;
   nlohmann::ordered_json peaks = nlohmann::ordered_json::object();
   for (std::size_t k = 0; k < history.columns.size(); ++k) {
@@ -111,20 +115,25 @@ void add_parameter(const History& history, const DifferentiableParameter& parame
                                                     : history.units[k] + "/" + parameter.unit;
     study.table.columns.push_back(fmt::format("d({})/d({})", column, parameter.key));
     study.table.units.push_back(unit);
-    for (std::size_t row = 0; row < derivative.rows.size(); ++row)
+    double history_error = 0.0;
+    for (std::size_t row = 0; row < derivative.rows.size(); ++row) {
       study.table.rows[row].push_back(derivative.rows[row][k] / p);
-    // The peak: the reading of largest |value| (its first, on a tie), whose magnitude's
-    // derivative is the reading's, signed, where the peak does not move to another sample.
+      if (coarse) history_error = std::max(history_error, std::abs(derivative.rows[row][k] - coarse->rows[row][k]));
+    }
+    // The peak: the reading of largest |value| (its first, on a tie).
     std::size_t at = 0;
     for (std::size_t row = 1; row < history.rows.size(); ++row)
       if (std::abs(history.rows[row][k]) > std::abs(history.rows[at][k])) at = row;
     const double peak = std::abs(history.rows[at][k]);
-    const double by_epsilon = peak_derivatives[k].value_or(
-        (history.rows[at][k] < 0.0 ? -1.0 : 1.0) * derivative.rows[at][k]);
+    const double sign = history.rows[at][k] < 0.0 ? -1.0 : 1.0;
+    const double by_epsilon = sign * derivative.rows[at][k];
     nlohmann::ordered_json entry{{"peak", peak}, {"time", history.rows[at][0]}, {"derivative", by_epsilon / p}};
     entry["normalised"] = peak > 0.0 ? nlohmann::ordered_json(by_epsilon / peak) : nlohmann::ordered_json(nullptr);
-    if (!peak_errors.empty()) entry["derivative_error"] = peak_errors[k] / std::abs(p);
-    if (!history_errors.empty()) entry["history_error"] = history_errors[k] / std::abs(p);
+    if (coarse) {
+      entry["derivative_error"] =
+          kErrorBoundFactor * std::abs(derivative.rows[at][k] - coarse->rows[at][k]) / std::abs(p);
+      entry["history_error"] = kErrorBoundFactor * history_error / std::abs(p);
+    }
     peaks[column] = std::move(entry);
   }
   study.summary["parameters"][parameter.key] = {
@@ -191,10 +200,8 @@ RunResult run_with_sensitivities(const Simulation& simulation, const std::filesy
   };
 
   RunResult result;
-  std::vector<History> derivatives;                                 // per parameter: ∂(column)/∂ε
-  std::vector<std::vector<std::optional<double>>> peak_derivatives;  // per parameter, per column
-  std::vector<std::vector<double>> fd_errors;          // finite differences: per parameter, per column, per ε
-  std::vector<std::vector<double>> fd_history_errors;  // the same for the whole history (max over time)
+  std::vector<History> derivatives;  // per parameter: ∂(column)/∂ε
+  std::vector<History> coarse;       // finite differences: the same at 2h
   if (forward) {
     std::vector<std::unique_ptr<const Simulation>> models;
     std::vector<const Simulation*> neighbours;
@@ -203,46 +210,27 @@ RunResult run_with_sensitivities(const Simulation& simulation, const std::filesy
       neighbours.push_back(models.back().get());
     }
     result = simulation.run_with_sensitivities(neighbours, h, derivatives);
-    peak_derivatives.assign(study.parameters.size(), std::vector<std::optional<double>>(result.history.columns.size()));
     study.model_runs = 1;
   } else {
     result = simulation.run();
     study.model_runs = 1;
-    // Central differences at h and at 2h: D(h) is reported, |D(h) − D(2h)| bounds its error:
-    // three times its truncation c·h² (D(2h) errs by 4c·h²), and about its noise, which
-    // halves at 2h.
     for (const DifferentiableParameter& p : study.parameters) {
       std::vector<RunResult> runs;  // p(1 + h), p(1 − h), p(1 + 2h), p(1 − 2h)
       for (double relative : {h, -h, 2 * h, -2 * h}) runs.push_back(neighbour(p, relative)->run());
       study.model_runs += 4;
-      History derivative{result.history.columns, result.history.units, {}};
-      std::vector<std::optional<double>> peaks(result.history.columns.size());
-      std::vector<double> peak_errors(result.history.columns.size(), 0.0);
-      std::vector<double> column_errors(result.history.columns.size(), 0.0);
+      History at_h{result.history.columns, result.history.units, {}}, at_2h = at_h;
       for (std::size_t row = 0; row < result.history.rows.size(); ++row) {
-        std::vector<double> d(result.history.columns.size());
-        d[0] = result.history.rows[row][0];
-        const auto central = [&](std::size_t up, double step, std::size_t k) {
-          return (runs[up].history.rows[row][k] - runs[up + 1].history.rows[row][k]) / (2.0 * step);
-        };
+        std::vector<double> d(result.history.columns.size()), d2(d.size());
+        d[0] = d2[0] = result.history.rows[row][0];
         for (std::size_t k = 1; k < d.size(); ++k) {
-          d[k] = central(0, h, k);
-          column_errors[k] = std::max(column_errors[k], std::abs(d[k] - central(2, 2 * h, k)));
+          d[k] = (runs[0].history.rows[row][k] - runs[1].history.rows[row][k]) / (2.0 * h);
+          d2[k] = (runs[2].history.rows[row][k] - runs[3].history.rows[row][k]) / (4.0 * h);
         }
-        derivative.rows.push_back(std::move(d));
+        at_h.rows.push_back(std::move(d));
+        at_2h.rows.push_back(std::move(d2));
       }
-      for (std::size_t k = 1; k < peaks.size(); ++k) {
-        const std::string& column = result.history.columns[k];
-        const auto central = [&](std::size_t up, double step) {
-          return (runs[up].history.max_abs(column) - runs[up + 1].history.max_abs(column)) / (2.0 * step);
-        };
-        peaks[k] = central(0, h);
-        peak_errors[k] = std::abs(central(0, h) - central(2, 2 * h));
-      }
-      derivatives.push_back(std::move(derivative));
-      peak_derivatives.push_back(std::move(peaks));
-      fd_errors.push_back(std::move(peak_errors));
-      fd_history_errors.push_back(std::move(column_errors));
+      derivatives.push_back(std::move(at_h));
+      coarse.push_back(std::move(at_2h));
     }
   }
 
@@ -257,9 +245,7 @@ RunResult run_with_sensitivities(const Simulation& simulation, const std::filesy
     study.summary["error_control"] = scenario.solver.sensitivity_error_control;
   }
   for (std::size_t i = 0; i < study.parameters.size(); ++i)
-    add_parameter(result.history, study.parameters[i], derivatives[i], peak_derivatives[i],
-                  forward ? std::vector<double>{} : fd_errors[i], forward ? std::vector<double>{} : fd_history_errors[i],
-                  study);
+    add_parameter(result.history, study.parameters[i], derivatives[i], forward ? nullptr : &coarse[i], study);
   return result;
 }
 
