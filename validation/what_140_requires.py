@@ -46,14 +46,27 @@ def main():
         for row in data:
             values = [row[header.index(c)] * (factor if c == "span2.mid.ay" else 1.0) for c in CHANNELS]
             f.write(",".join(f"{v:.8g}" for v in values) + "\n")
-    subprocess.run([args.binary, "calibrate", scenario, "--solver", "ida", "--measured", str(record), "--misfit", "rms",
-                    "--fit", "irregularity.lateral_scale,bridge.damping.ratio", "--out", str(out / "fit")], check=True)
-    fit = json.loads((out / "fit" / "calibration.json").read_text())
-    print(json.dumps({"model_peak_span2_mid_ay": peak, "scale_to_1.40": factor,
-                      "fitted": {k: {"value": v["value"], "standard_error": v["standard_error"],
-                                     "at_bound": v["at_bound"]} for k, v in fit["parameters"].items()},
-                      "misfit_before": fit["misfit_before"], "misfit_after": fit["misfit_after"],
-                      "correlation": fit["correlation"]}, indent=1))
+    # (a) Every channel's RMS: the beam sways 8.8 times more while the rest stays as modelled.
+    # (b) The beam's lateral history alone: what the beam needs, whatever the car does.
+    report = {"model_peak_span2_mid_ay": peak, "scale_to_1.40": factor}
+    for name, extra in (("all channels, RMS", ["--misfit", "rms"]),
+                        ("the beam's lateral history alone", ["--misfit", "history"])):
+        folder = out / ("fit-rms" if "RMS" in name else "fit-beam")
+        measured = record
+        if "alone" in name:
+            measured = out / "target-beam.csv"
+            with open(record) as f, open(measured, "w") as g:
+                for line in f:
+                    g.write(line if line.startswith("#") else line.split(",")[0].strip() + "\n")
+        subprocess.run([args.binary, "calibrate", scenario, "--solver", "ida", "--measured", str(measured), *extra,
+                        "--fit", "irregularity.lateral_scale,bridge.damping.ratio", "--out", str(folder), "--quiet"],
+                       check=True)
+        fit = json.loads((folder / "calibration.json").read_text())
+        report[name] = {"fitted": {k: {"value": v["value"], "standard_error": v["standard_error"],
+                                       "at_bound": v["at_bound"]} for k, v in fit["parameters"].items()},
+                        "misfit_before": fit["misfit_before"], "misfit_after": fit["misfit_after"],
+                        "correlation": fit["correlation"][0][1], "model_runs": fit["model_runs"]}
+    print(json.dumps(report, indent=1))
 
 
 if __name__ == "__main__":
