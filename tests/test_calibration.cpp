@@ -4,8 +4,6 @@
 // fit of two keys that enter only as their product must say that it cannot separate them.
 
 #include <cmath>
-#include <fstream>
-#include <random>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -15,6 +13,7 @@
 
 #include "app/calibrate/calibrate.hpp"
 #include "tests/support/run_scenario.hpp"
+#include "tests/support/synthetic_record.hpp"
 #include "tests/support/temp_files.hpp"
 
 namespace monovbi {
@@ -28,36 +27,15 @@ std::vector<Override> fit_overrides() {
           parse_override("solver.name=\"ida\""), parse_override("solver.rtol=1e-7")};
 }
 
-/// `channels` of a run with `truth` added to the overrides, with Gaussian noise of `noise`
-/// times each channel's RMS (seeded), as a measured time history at the output rate.
+/// `channels` of a run with `truth` added to the overrides, with white noise (seeded) at
+/// `noise` times each channel's RMS, as a measured time history at the output rate.
 std::filesystem::path synthetic_record(const std::vector<Override>& truth, const std::vector<std::string>& channels,
                                        double noise, unsigned seed) {
   std::vector<Override> overrides = fit_overrides();
   overrides.insert(overrides.end(), truth.begin(), truth.end());
-  const Simulation simulation(load_scenario(testing::scenario_path("yang-yau.toml"), overrides));
-  const RunResult run = simulation.run();
-  std::mt19937 random(seed);
-  std::normal_distribution<double> normal;
-  std::vector<std::vector<double>> columns;
-  for (const std::string& channel : channels) {
-    const std::size_t k = run.history.column(channel);
-    double sum = 0.0;
-    for (const auto& row : run.history.rows) sum += row[k] * row[k];
-    const double rms = std::sqrt(sum / static_cast<double>(run.history.rows.size()));
-    std::vector<double> x;
-    for (const auto& row : run.history.rows) x.push_back(row[k] + noise * rms * normal(random));
-    columns.push_back(std::move(x));
-  }
-  const auto path = testing::process_dir("calibration") / fmt::format("record_{}.csv", seed);
-  std::ofstream out(path);
-  out << "# synthetic\n# sampling_rate_hz = 500\n# t0_s = 0\n# unit = m/s^2\n";
-  out << fmt::format("{}\n", fmt::join(channels, ","));
-  for (std::size_t i = 0; i < columns.front().size(); ++i) {
-    std::vector<std::string> cells;
-    for (const auto& column : columns) cells.push_back(fmt::format("{:.10g}", column[i]));
-    out << fmt::format("{}\n", fmt::join(cells, ","));
-  }
-  return path;
+  const RunResult run = Simulation(load_scenario(testing::scenario_path("yang-yau.toml"), overrides)).run();
+  return testing::write_synthetic_record(run.history, channels, noise, seed, 500.0,
+                                         testing::process_dir("calibration") / fmt::format("record_{}.csv", seed));
 }
 
 CalibrationOptions calibration_options_for(const std::filesystem::path& record, const std::vector<std::string>& keys) {

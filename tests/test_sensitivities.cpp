@@ -1,11 +1,10 @@
 // Forward sensitivities (IDAS) against central finite differences of whole reruns, on the
-// sprung mass crossing a beam (docs/theory.md, "Sensitivities"): per parameter, every history
-// column's derivative and every peak's, within 1e-3 of the column's scale or within the
-// finite differences' own error bound, whichever is larger.
+// sprung mass crossing a beam (docs/theory.md §7): per parameter, every history column's
+// derivative and every peak's, within 1e-3 of its unit's scale plus the finite differences'
+// own error bound.
 
 #include <algorithm>
 #include <cmath>
-#include <map>
 #include <string>
 #include <tuple>
 #include <vector>
@@ -16,6 +15,7 @@
 #include "app/run/sensitivities.hpp"
 #include "model/bridge/reduced_bridge.hpp"
 #include "tests/support/run_scenario.hpp"
+#include "tests/support/sensitivity_agreement.hpp"
 
 namespace monovbi {
 namespace {
@@ -49,44 +49,10 @@ Studies both_ways(const std::string& reduction, const std::vector<std::string>& 
   return studies;
 }
 
-/// Every column's derivative over the run, and every peak's, agree: within 1e-3 of the scale
-/// plus the finite differences' own bound (the two errors add). The scale of a column is the
-/// largest derivative of any column in its unit: a motion that is zero by symmetry (the
-/// beam's lateral sway under a vertical load) carries only round-off divided by the step,
-/// 1e-7 of the vertical motion's, which no relative test of its own could judge.
+/// Every column's derivative and every peak's agree (tests/support/sensitivity_agreement.hpp).
 void expect_agreement(const Studies& s, const std::string& key) {
-  const History &f = s.forward.table, &d = s.differences.table;
-  ASSERT_EQ(f.columns, d.columns);
-  ASSERT_EQ(f.rows.size(), d.rows.size());
-  const auto& peaks = s.differences.summary["parameters"][key]["peaks"];
-  const auto& forward_peaks = s.forward.summary["parameters"][key]["peaks"];
-  const auto largest = [&](std::size_t k) {
-    double value = 0.0;
-    for (const auto& row : d.rows) value = std::max(value, std::abs(row[k]));
-    return value;
-  };
-  std::map<std::string, double> unit_scale;
-  for (std::size_t k = 1; k < d.columns.size(); ++k)
-    if (d.columns[k].ends_with("/d(" + key + ")")) unit_scale[d.units[k]] = std::max(unit_scale[d.units[k]], largest(k));
-  int compared = 0;
-  for (std::size_t k = 1; k < d.columns.size(); ++k) {
-    const std::string& name = d.columns[k];
-    if (!name.ends_with("/d(" + key + ")")) continue;
-    const std::string column = name.substr(2, name.find(")/d(") - 2);
-    const double scale = unit_scale[d.units[k]];
-    double worst = 0.0;
-    for (std::size_t row = 0; row < d.rows.size(); ++row)
-      worst = std::max(worst, std::abs(f.rows[row][k] - d.rows[row][k]));
-    const double bound = peaks[column]["history_error"].get<double>();
-    EXPECT_LE(worst, 1e-3 * scale + bound) << name << ": scale " << scale << ", bound " << bound;
-    const double peak = peaks[column]["derivative"].get<double>();
-    const double peak_bound = peaks[column]["derivative_error"].get<double>();
-    if (largest(k) < 1e-3 * scale) continue;  // a peak of round-off: no derivative to compare
-    if (forward_peaks[column]["time"] != peaks[column]["time"]) continue;  // two samples nearly tie
-    EXPECT_NEAR(forward_peaks[column]["derivative"].get<double>(), peak, 1e-3 * std::abs(peak) + peak_bound) << column;
-    ++compared;
-  }
-  EXPECT_GE(compared, 4) << key;  // the beam's deflection and acceleration, the car's
+  EXPECT_GE(testing::expect_sensitivities_agree(s.forward, s.differences, key), 4)
+      << key;  // the beam's deflection and acceleration, the car's
 }
 
 class SprungMassSensitivity : public ::testing::TestWithParam<std::string> {};

@@ -6,8 +6,6 @@
 // return each within two of its standard errors and within 5 %.
 
 #include <cmath>
-#include <fstream>
-#include <random>
 #include <string>
 #include <vector>
 
@@ -16,6 +14,7 @@
 
 #include "app/calibrate/calibrate.hpp"
 #include "tests/support/run_scenario.hpp"
+#include "tests/support/synthetic_record.hpp"
 #include "tests/support/temp_files.hpp"
 
 namespace monovbi {
@@ -31,28 +30,8 @@ TEST(CalibrationRuns, MainJobRecoversDampingStiffnessAndBogieMass) {
   std::vector<Override> true_model = overrides;
   for (std::size_t i = 0; i < keys.size(); ++i) true_model.push_back({keys[i], fmt::format("{:.17g}", truth[i])});
   const RunResult run = Simulation(load_scenario(scenario, true_model)).run();
-  std::mt19937 random(20261224);
-  std::normal_distribution<double> normal;
-  const auto record = testing::process_dir("calibration_runs") / "main_job_record.csv";
-  {
-    std::vector<std::vector<double>> columns;
-    for (const std::string& channel : channels) {
-      const std::size_t k = run.history.column(channel);
-      double sum = 0.0;
-      for (const auto& row : run.history.rows) sum += row[k] * row[k];
-      const double rms = std::sqrt(sum / static_cast<double>(run.history.rows.size()));
-      std::vector<double> x;
-      for (const auto& row : run.history.rows) x.push_back(row[k] + 0.05 * rms * normal(random));
-      columns.push_back(std::move(x));
-    }
-    std::ofstream out(record);
-    out << "# synthetic\n# sampling_rate_hz = 1000\n# t0_s = 0\n# unit = m/s^2\n" << fmt::format("{}\n", fmt::join(channels, ","));
-    for (std::size_t i = 0; i < columns.front().size(); ++i) {
-      std::vector<std::string> cells;
-      for (const auto& column : columns) cells.push_back(fmt::format("{:.10g}", column[i]));
-      out << fmt::format("{}\n", fmt::join(cells, ","));
-    }
-  }
+  const auto record = testing::write_synthetic_record(
+      run.history, channels, 0.05, 20261224, 1000.0, testing::process_dir("calibration_runs") / "main_job_record.csv");
 
   CalibrationOptions options;
   options.scenario = scenario;
