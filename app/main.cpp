@@ -152,10 +152,7 @@ int run_command(const RunArguments& args) {
   if (!args.sensitivities.empty()) {
     const SensitivityMethod method =
         args.finite_differences ? SensitivityMethod::finite_differences : SensitivityMethod::forward;
-    if (method == SensitivityMethod::forward && !make_integrator(scenario.solver)->has_sensitivities())
-      throw ScenarioError(fmt::format("{}: --sensitivities: solver.name = \"{}\" has no forward sensitivities (use "
-                                      "--solver ida, or add --finite-differences for central differences over reruns)",
-                                      args.scenario, scenario.solver.name));
+    if (method == SensitivityMethod::forward) require_forward_sensitivities(scenario, "--sensitivities");
     result = run_with_sensitivities(simulation, args.scenario, overrides_from(args.sets, args.solver),
                                     args.sensitivities, method, args.force, study);
     result.sensitivities = std::move(study.table);
@@ -240,17 +237,9 @@ int calibrate_command(const CalibrateArguments& args) {
     if (at == options.keys.end()) throw ScenarioError(fmt::format("--bounds {}: {} is not among --fit", text, key));
     options.bounds[static_cast<std::size_t>(at - options.keys.begin())] = bounds;
   }
-  Processing& p = options.processing;
-  if (!args.band.empty()) {
-    if (args.band.size() != 2) throw ScenarioError("--band: expected two numbers, LOW HIGH (Hz; 0 for no edge)");
-    p.band_low_hz = args.band[0], p.band_high_hz = args.band[1];
-  }
-  if (!args.window.empty()) p.window = {args.window[0], args.window[1]};
-  p.filter_order = args.order;
-  check_processing(p, "calibrate");
-  if (args.misfit != "history" && args.misfit != "rms")
-    throw ScenarioError(fmt::format("--misfit {}: expected history or rms", args.misfit));
-  options.misfit = args.misfit == "history" ? Misfit::history : Misfit::rms;
+  options.processing = processing_from(args.band, args.window, args.order);
+  check_processing(options.processing, "calibrate");
+  options.misfit = misfit_named(args.misfit);
   options.method = args.finite_differences ? SensitivityMethod::finite_differences : SensitivityMethod::forward;
   options.max_iterations = args.max_iterations;
   const CalibrationResult result = calibrate(options, args.quiet ? nullptr : &std::cerr);

@@ -23,6 +23,7 @@
 #include "app/calibrate/calibrate.hpp"
 #include "app/run/sensitivities.hpp"
 #include "app/validate/error_estimate.hpp"
+#include "app/validate/validate.hpp"
 #include "app/output/output.hpp"
 #include "app/output/provenance.hpp"
 #include "app/run/range_checks.hpp"
@@ -198,10 +199,8 @@ py::dict run_sensitivities(const std::filesystem::path& file, const std::vector<
     const Scenario scenario = load_scenario(file, overrides);
     const SensitivityMethod method =
         finite_differences ? SensitivityMethod::finite_differences : SensitivityMethod::forward;
-    if (method == SensitivityMethod::forward && !make_integrator(scenario.solver)->has_sensitivities())
-      throw ScenarioError(fmt::format("{}: sensitivities: solver.name = \"{}\" has no forward sensitivities (use "
-                                      "solver=\"ida\", or finite_differences=True)",
-                                      file.string(), scenario.solver.name));
+    if (method == SensitivityMethod::forward)
+      require_forward_sensitivities(scenario, "sensitivities", "use solver=\"ida\", or finite_differences=True");
     const Simulation simulation(scenario);
     SensitivityStudy study;
     result = run_with_sensitivities(simulation, file, overrides, keys, method, false, study);
@@ -233,19 +232,9 @@ py::dict calibrate_record(const std::filesystem::path& file, const std::vector<s
   options.overrides = parse_overrides(sets);
   options.keys = keys;
   options.bounds = bounds;
-  if (!band.empty()) {
-    if (band.size() != 2) throw ScenarioError("band: expected two numbers, (low, high) in Hz (0: no edge)");
-    options.processing.band_low_hz = band[0], options.processing.band_high_hz = band[1];
-  }
-  if (!window.empty()) {
-    if (window.size() != 2) throw ScenarioError("window: expected two numbers, (start, end) in s");
-    options.processing.window = {window[0], window[1]};
-  }
-  options.processing.filter_order = order;
+  options.processing = processing_from(band, window, order, "");
   check_processing(options.processing, "calibrate");
-  if (misfit != "history" && misfit != "rms")
-    throw ScenarioError(fmt::format("misfit {}: expected history or rms", misfit));
-  options.misfit = misfit == "history" ? Misfit::history : Misfit::rms;
+  options.misfit = misfit_named(misfit, "misfit");
   options.method = finite_differences ? SensitivityMethod::finite_differences : SensitivityMethod::forward;
   options.max_iterations = max_iterations;
   CalibrationResult result;

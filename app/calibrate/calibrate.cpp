@@ -58,27 +58,21 @@ class Calibration {
     base_overrides_ = options.overrides;
     if (measured_.speed_kmh) base_overrides_.push_back(speed_override(options.scenario, *measured_.speed_kmh));
     const Scenario scenario = load_scenario(options.scenario, base_overrides_);
-    if (options.method == SensitivityMethod::forward && scenario.solver.name != "ida")
-      throw ScenarioError(fmt::format("{}: calibrate: solver.name = \"{}\" has no forward sensitivities (use --solver "
-                                      "ida, or add --finite-differences for central differences over reruns)",
-                                      options.scenario.string(), scenario.solver.name));
+    if (options.method == SensitivityMethod::forward) require_forward_sensitivities(scenario, "calibrate");
     rate_hz_ = scenario.output.rate;
-    for (std::size_t i = 0; i < options.keys.size(); ++i) {
-      FittedParameter fitted{differentiable_parameter(scenario, options.keys[i], "--fit")};
-      const double start = fitted.parameter.nominal;
+    const std::vector<DifferentiableParameter> fitted = differentiable_parameters(scenario, options.keys, "--fit");
+    for (std::size_t i = 0; i < fitted.size(); ++i) {
+      FittedParameter parameter{fitted[i]};
+      const double start = parameter.parameter.nominal;
       const auto bounds = i < options.bounds.size() ? options.bounds[i] : std::nullopt;
-      fitted.lower = bounds ? bounds->first : std::min(start / 10, start * 10);
-      fitted.upper = bounds ? bounds->second : std::max(start / 10, start * 10);
-      if (!(fitted.lower <= start && start <= fitted.upper))
+      parameter.lower = bounds ? bounds->first : std::min(start / 10, start * 10);
+      parameter.upper = bounds ? bounds->second : std::max(start / 10, start * 10);
+      if (!(parameter.lower <= start && start <= parameter.upper))
         throw ScenarioError(fmt::format("{}: --bounds {}={:g}:{:g}: the start {:g} (the scenario's value) is outside",
-                                        options.scenario.string(), fitted.parameter.key, fitted.lower, fitted.upper,
-                                        start));
-      for (std::size_t j = 0; j < i; ++j)
-        if (parameters_[j].parameter.key == fitted.parameter.key)
-          throw ScenarioError(fmt::format("{}: --fit {}: named twice", options.scenario.string(), fitted.parameter.key));
-      parameters_.push_back(fitted);
+                                        options.scenario.string(), parameter.parameter.key, parameter.lower,
+                                        parameter.upper, start));
+      parameters_.push_back(parameter);
     }
-    if (parameters_.empty()) throw ScenarioError(fmt::format("{}: --fit: no key given", options.scenario.string()));
     // The channels must be the scenario's history columns: known before the first run.
     const Simulation simulation(scenario);
     const std::vector<std::string> columns = simulation.history_columns();
@@ -109,9 +103,10 @@ class Calibration {
     const Index n = static_cast<Index>(parameters_.size());
     Eigen::VectorXd theta = Eigen::VectorXd::Ones(n), lower(n), upper(n);
     for (Index i = 0; i < n; ++i) {
-      const double p = parameters_[static_cast<std::size_t>(i)].parameter.nominal;
-      lower[i] = std::min(parameters_[static_cast<std::size_t>(i)].lower / p, parameters_[static_cast<std::size_t>(i)].upper / p);
-      upper[i] = std::max(parameters_[static_cast<std::size_t>(i)].lower / p, parameters_[static_cast<std::size_t>(i)].upper / p);
+      const FittedParameter& fitted = parameters_[static_cast<std::size_t>(i)];
+      const double p = fitted.parameter.nominal;  // a negative start flips the bounds in θ
+      lower[i] = std::min(fitted.lower / p, fitted.upper / p);
+      upper[i] = std::max(fitted.lower / p, fitted.upper / p);
     }
     CalibrationResult result;
     Evaluation now = evaluate(theta);
@@ -170,7 +165,7 @@ class Calibration {
     result.misfit_after = rms_of(now.residual);
     result.after = now.simulated;
     result.residuals = static_cast<std::size_t>(now.residual.size());
-    statistics(theta, now, upper, lower, result);
+    statistics(theta, now, lower, upper, result);
     result.model_runs = model_runs_;
     for (const Channel& c : channels_) {
       result.channels.push_back(c.column);
@@ -270,8 +265,8 @@ class Calibration {
 
   /// Standard errors σ·√diag((JᵀJ)⁻¹) with σ² = rᵀr/(m − n), the correlations, and whether
   /// JᵀJ has full rank, judged on its Marquardt-scaled form (unit diagonal).
-  void statistics(const Eigen::VectorXd& theta, const Evaluation& at, const Eigen::VectorXd& upper,
-                  const Eigen::VectorXd& lower, CalibrationResult& result) const {
+  void statistics(const Eigen::VectorXd& theta, const Evaluation& at, const Eigen::VectorXd& lower,
+                  const Eigen::VectorXd& upper, CalibrationResult& result) const {
     const Index n = theta.size(), m = at.residual.size();
     const Eigen::MatrixXd normal = at.jacobian.transpose() * at.jacobian;
     const Eigen::VectorXd diagonal = normal.diagonal();
@@ -334,6 +329,12 @@ nlohmann::ordered_json number_or_null(double x) {
 }
 
 }  // namespace
+
+Misfit misfit_named(const std::string& name, std::string_view option) {
+  if (name == "history") return Misfit::history;
+  if (name == "rms") return Misfit::rms;
+  throw ScenarioError(fmt::format("{} {}: expected history or rms", option, name));
+}
 
 CalibrationResult calibrate(const CalibrationOptions& options, std::ostream* progress) {
   Calibration calibration(options, progress);

@@ -8,6 +8,7 @@
 #include <optional>
 #include <ostream>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -22,6 +23,8 @@ namespace monovbi {
 /// What is fitted to the record, per channel (docs/measured.md): each sample of the filtered
 /// history, or the filtered history's RMS over the window.
 enum class Misfit { history, rms };
+/// "history" or "rms" as a Misfit; throws ScenarioError naming `option` ("--misfit") otherwise.
+Misfit misfit_named(const std::string& name, std::string_view option = "--misfit");
 
 struct CalibrationOptions {
   std::filesystem::path scenario, measured;

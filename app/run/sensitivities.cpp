@@ -175,19 +175,32 @@ DifferentiableParameter differentiable_parameter(const Scenario& scenario, const
   return parameter;
 }
 
+std::vector<DifferentiableParameter> differentiable_parameters(const Scenario& scenario,
+                                                               const std::vector<std::string>& keys,
+                                                               std::string_view option) {
+  if (keys.empty()) throw ScenarioError(fmt::format("{}: {}: no key given", scenario.file.string(), option));
+  std::vector<DifferentiableParameter> parameters;
+  for (const std::string& key : keys) {
+    if (std::any_of(parameters.begin(), parameters.end(), [&](const DifferentiableParameter& p) { return p.key == key; }))
+      refuse(scenario, key, "named twice", option);
+    parameters.push_back(differentiable_parameter(scenario, key, option));
+  }
+  return parameters;
+}
+
+void require_forward_sensitivities(const Scenario& scenario, std::string_view who, std::string_view remedy) {
+  if (!make_integrator(scenario.solver)->has_sensitivities())
+    throw ScenarioError(fmt::format("{}: {}: solver.name = \"{}\" has no forward sensitivities ({})",
+                                    scenario.file.string(), who, scenario.solver.name, remedy));
+}
+
 RunResult run_with_sensitivities(const Simulation& simulation, const std::filesystem::path& file,
                                  const std::vector<Override>& overrides, const std::vector<std::string>& keys,
                                  SensitivityMethod method, bool force, SensitivityStudy& study) {
   const Scenario& scenario = simulation.scenario();
   study = SensitivityStudy{};
   study.method = method;
-  if (keys.empty()) refuse(scenario, "", "no key given");
-  for (const std::string& key : keys) {
-    if (std::any_of(study.parameters.begin(), study.parameters.end(),
-                    [&](const DifferentiableParameter& p) { return p.key == key; }))
-      refuse(scenario, key, "named twice");
-    study.parameters.push_back(differentiable_parameter(scenario, key));
-  }
+  study.parameters = differentiable_parameters(scenario, keys);
   const bool forward = method == SensitivityMethod::forward;
   const double h = forward ? kForwardStep : kCentralStep;
   const auto neighbour = [&](const DifferentiableParameter& p, double relative) {

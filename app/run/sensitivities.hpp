@@ -32,6 +32,21 @@ const std::vector<std::string>& differentiable_keys();
 DifferentiableParameter differentiable_parameter(const Scenario& scenario, const std::string& key,
                                                  std::string_view option = "--sensitivities");
 
+/// The parameters `keys` name, each as differentiable_parameter() reads it; throws
+/// ScenarioError for no key or a key named twice.
+std::vector<DifferentiableParameter> differentiable_parameters(const Scenario& scenario,
+                                                               const std::vector<std::string>& keys,
+                                                               std::string_view option = "--sensitivities");
+
+/// What the command says to do when forward sensitivities are asked of an integrator without them.
+inline constexpr std::string_view kSensitivityRemedy =
+    "use --solver ida, or add --finite-differences for central differences over reruns";
+
+/// Throws ScenarioError "FILE: WHO: solver.name = "NAME" has no forward sensitivities (REMEDY)"
+/// unless the scenario's integrator has forward sensitivities.
+void require_forward_sensitivities(const Scenario& scenario, std::string_view who,
+                                   std::string_view remedy = kSensitivityRemedy);
+
 /// How the sensitivities are formed.
 enum class SensitivityMethod {
   forward,             ///< IDAS' forward sensitivities, relative step kForwardStep (solver.name = "ida")

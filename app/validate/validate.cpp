@@ -68,6 +68,22 @@ std::vector<double> family(const std::vector<Mode>& modes, const std::function<b
 
 }  // namespace
 
+Processing processing_from(const std::vector<double>& band, const std::vector<double>& window, int order,
+                           std::string_view prefix) {
+  Processing p;
+  if (!band.empty()) {
+    if (band.size() != 2)
+      throw ScenarioError(fmt::format("{}band: expected two numbers, LOW HIGH (Hz; 0 for no edge)", prefix));
+    p.band_low_hz = band[0], p.band_high_hz = band[1];
+  }
+  if (!window.empty()) {
+    if (window.size() != 2) throw ScenarioError(fmt::format("{}window: expected two numbers, START END (s)", prefix));
+    p.window = {window[0], window[1]};
+  }
+  p.filter_order = order;
+  return p;
+}
+
 Override speed_override(const std::filesystem::path& scenario, double speed_kmh) {
   bool in_metres_per_second = false;
   try {
@@ -315,18 +331,10 @@ int validate_command(const ValidateArguments& given, const std::filesystem::path
     c.measured = args.measured;
     for (const std::string& s : args.sets) c.overrides.push_back(parse_override(s));
     Processing& p = c.processing;
-    if (!args.band.empty()) {
-      if (args.band.size() != 2) throw ScenarioError("--band: expected two numbers, LOW HIGH (Hz; 0 for no edge)");
-      p.band_low_hz = args.band[0], p.band_high_hz = args.band[1];
-    }
-    if (!args.window.empty()) {
-      if (args.window.size() != 2) throw ScenarioError("--window: expected two numbers, START END (s)");
-      p.window = {args.window[0], args.window[1]};
-    }
+    p = processing_from(args.band, args.window, args.order);
     if (args.metric != "peak" && args.metric != "rms")
       throw ScenarioError(fmt::format("--metric {}: expected peak or rms", args.metric));
     p.metric = args.metric == "peak" ? Processing::Metric::peak : Processing::Metric::rms;
-    p.filter_order = args.order;
     p.tolerance = args.tolerance;
     check_processing(p, "validate");
     cases.push_back(std::move(c));

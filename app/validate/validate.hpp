@@ -43,6 +43,13 @@ double process(const analysis::Record& record, const Processing& processing, con
 analysis::Record filter_and_window(const analysis::Record& record, const Processing& processing,
                                    const std::string& where);
 
+/// The processing that the options band (LOW HIGH, Hz; 0: no edge), window (START END, s;
+/// empty: all) and order give, metric and tolerance at their defaults; `prefix` is "--" for
+/// the command line, "" for the Python module's arguments. Throws ScenarioError naming the
+/// option for a band or window that is not two numbers.
+Processing processing_from(const std::vector<double>& band, const std::vector<double>& window, int order,
+                           std::string_view prefix = "--");
+
 /// The override that runs `scenario` at speed_kmh, in the speed key the file itself uses.
 Override speed_override(const std::filesystem::path& scenario, double speed_kmh);
 
