@@ -170,6 +170,20 @@ TEST(Hdf5Output, TablesAreTheCsvFiles) {
   fs::remove_all(dir);
 }
 
+// run --sensitivities: sensitivities.csv's table goes into results.h5 as /sensitivities, its
+// columns named as the CSV file's ("d(COLUMN):d(KEY)": no '/', which HDF5 reads as a path).
+TEST(Hdf5Output, SensitivitiesAreATableToo) {
+  const fs::path dir = scratch("sensitivities"), csv = dir / "csv", h5 = dir / "h5";
+  const std::string run = "run " + testing::scenario_path("yang-yau.toml") +
+                          " --quiet --solver ida --set bridge.elements_per_span=8 --sensitivities vehicle.mass";
+  ASSERT_EQ(testing::run_cli(run + " --out " + csv.string(), dir).exit_code, 0);
+  const auto with_h5 = testing::run_cli(run + " --set output.format=hdf5 --out " + h5.string(), dir);
+  ASSERT_EQ(with_h5.exit_code, 0) << with_h5.err;
+  EXPECT_EQ(files_in(h5), (std::vector<std::string>{"results.h5", "summary.json"}));
+  expect_same_table(h5 / "results.h5", "sensitivities", csv / "sensitivities.csv", 10);
+  fs::remove_all(dir);
+}
+
 // Switching the format in a folder removes the other format's files of an earlier run; with
 // the history's peaks alone and no tyres there is no table, and summary.json is the only file.
 TEST(Hdf5Output, AFolderHoldsOneFormat) {

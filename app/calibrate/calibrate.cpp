@@ -231,7 +231,7 @@ class Calibration {
       // filter, the resampling and the window are linear.
       std::vector<std::vector<double>> derivatives;
       for (std::size_t i = 0; i < parameters_.size(); ++i) {
-        const std::size_t k = study.table.column(fmt::format("d({})/d({})", channel.column, parameters_[i].parameter.key));
+        const std::size_t k = study.table.column(sensitivity_column(channel.column, parameters_[i].parameter.key));
         analysis::Record d = processed(column_record(study.table, k, rate_hz_), channel);
         for (double& x : d.x) x *= parameters_[i].parameter.nominal;
         derivatives.push_back(std::move(d.x));

@@ -113,7 +113,7 @@ void add_parameter(const History& history, const DifferentiableParameter& parame
     if (!differentiated(column)) continue;
     const std::string unit = parameter.unit.empty() ? history.units[k] + "/(parameter unit)"
                                                     : history.units[k] + "/" + parameter.unit;
-    study.table.columns.push_back(fmt::format("d({})/d({})", column, parameter.key));
+    study.table.columns.push_back(sensitivity_column(column, parameter.key));
     study.table.units.push_back(unit);
     double history_error = 0.0;
     for (std::size_t row = 0; row < derivative.rows.size(); ++row) {

@@ -22,6 +22,12 @@ struct DifferentiableParameter {
   double nominal = 0.0;
 };
 
+/// The name of the column of ∂(`column`)/∂(`key`) in sensitivities.csv: "d(COLUMN):d(KEY)"
+/// (a ':' and not a '/', which results.h5 would read as a group's path).
+inline std::string sensitivity_column(const std::string& column, const std::string& key) {
+  return "d(" + column + "):d(" + key + ")";
+}
+
 /// The keys accepted, "vehicle.parameters.NAME" standing for every [vehicle.parameters] name.
 const std::vector<std::string>& differentiable_keys();
 
@@ -63,7 +69,7 @@ inline constexpr double kCentralStep = 1e-3;
 struct SensitivityStudy {
   std::vector<DifferentiableParameter> parameters;
   SensitivityMethod method = SensitivityMethod::forward;
-  /// t, then per parameter and per history column "d(column)/d(key)", in the column's unit
+  /// t, then per parameter and per history column "d(column):d(key)" (sensitivity_column), in the column's unit
   /// per the parameter's; units beside them.
   History table;
   /// summary.json's "sensitivities": per parameter its value and, per column, the peak's

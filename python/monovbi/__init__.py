@@ -166,7 +166,7 @@ def sensitivities(scenario, keys, solver=None, finite_differences=False):
     --sensitivities` (docs/output.md, "Sensitivities"). keys: a list ("bridge.section.E", …) or
     one comma-separated string. solver: another integrator (forward sensitivities need "ida").
     finite_differences: central differences over reruns instead, for any integrator. Returns a
-    Result whose `sensitivities` maps "d(COLUMN)/d(KEY)" (and "t") to 1-D arrays, in the
+    Result whose `sensitivities` maps "d(COLUMN):d(KEY)" (and "t") to 1-D arrays, in the
     column's unit per the key's; summary["sensitivities"] holds the peaks' derivatives."""
     scenario = _from_file(scenario, "sensitivities")
     sets = list(scenario._sets) + ([f"solver.name={_toml(str(solver))}"] if solver else [])

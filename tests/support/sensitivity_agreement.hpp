@@ -29,8 +29,8 @@ inline int expect_sensitivities_agree(const SensitivityStudy& forward, const Sen
   if (f.columns != d.columns || f.rows.size() != d.rows.size()) return 0;
   const auto& peaks = differences.summary["parameters"][key]["peaks"];
   const auto& forward_peaks = forward.summary["parameters"][key]["peaks"];
-  const std::string suffix = "/d(" + key + ")";
-  const auto column_of = [](const std::string& name) { return name.substr(2, name.find(")/d(") - 2); };
+  const std::string suffix = sensitivity_column("", key).substr(3);  // ":d(KEY)"
+  const auto column_of = [&](const std::string& name) { return name.substr(2, name.size() - suffix.size() - 3); };
   std::map<std::string, double> history_scale, peak_scale;
   for (std::size_t k = 1; k < d.columns.size(); ++k) {
     if (!d.columns[k].ends_with(suffix)) continue;
